@@ -1,0 +1,1 @@
+# cfgail binary

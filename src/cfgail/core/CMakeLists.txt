@@ -1,0 +1,3 @@
+cfgail_library(cfgail_core
+  SOURCES rng.cc files.cc progress.cc json.cc
+  DEPS nlohmann_json::nlohmann_json)

@@ -1,0 +1,1 @@
+# module env: filled in by its issue

@@ -1,0 +1,1 @@
+# module expert: filled in by its issue

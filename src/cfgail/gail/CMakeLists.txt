@@ -1,0 +1,1 @@
+# module gail: filled in by its issue

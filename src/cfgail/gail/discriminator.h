@@ -1,0 +1,78 @@
+// gail: the discriminator D(s, g, a) of GoalGAIL (Ding et al. 2019) and of the paper, its loss
+// (eq. 7, and eq. 8 when the policy side carries counterfactuals), an optional gradient penalty
+// and the transforms from D to the DDPG reward (section 4, r = D). Includes LibTorch.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <string>
+#include <vector>
+
+#include "cfgail/core/json.h"
+
+namespace cfgail::gail {
+
+// How the reward is made from D's probability p = sigmoid(logit).
+enum class RewardTransform {
+  kProb,       // r = D                    (paper, section 4; default)
+  kLogProb,    // r = log D                (GoalGAIL's default, <= 0)
+  kNegLog1m,   // r = -log(1 - D)          (>= 0)
+};
+RewardTransform ParseRewardTransform(const std::string& name);  // "d", "log-d", "neg-log-1m-d"
+std::string RewardTransformName(RewardTransform t);
+
+struct DiscriminatorConfig {
+  std::vector<int> hidden = {256, 256, 256};
+  double lr = 1e-3;
+  int batch_size = 256;
+  int updates_per_cycle = 40;
+  double grad_penalty = 0.0;   // lambda of the gradient penalty on expert/policy interpolates (0 = off)
+  double reward_clip = 10.0;   // |r| clip of the log transforms
+
+  void Validate() const;
+  Json ToJson() const;
+  static DiscriminatorConfig FromJson(const Json& j);
+};
+
+// eq. 7 / eq. 8 as binary cross-entropy on logits: expert tuples towards 1, policy (and
+// counterfactual) tuples towards 0. expert_logits [E, 1], policy_logits [P, 1] -> scalar
+// = mean_E softplus(-l) / 2 + mean_P softplus(l) / 2 (each side weighted equally).
+torch::Tensor GailLoss(const torch::Tensor& expert_logits, const torch::Tensor& policy_logits);
+
+// Reward from logits [B, 1] -> [B, 1].
+torch::Tensor LogitsToReward(const torch::Tensor& logits, RewardTransform transform, double clip);
+
+struct DiscriminatorMetrics {
+  double loss = 0.0;
+  double accuracy = 0.0;      // share of expert with D > 0.5 and policy with D < 0.5
+  double d_expert = 0.0;      // mean D on the expert batch
+  double d_policy = 0.0;      // mean D on the policy batch
+  double grad_penalty = 0.0;
+};
+
+class Discriminator {
+ public:
+  Discriminator(int in_dim, const DiscriminatorConfig& config);
+
+  // logits [B, in_dim] -> [B, 1] (with gradient)
+  torch::Tensor Logits(const torch::Tensor& x);
+  // probability D, no gradient: [B, in_dim] -> [B, 1]
+  torch::Tensor Prob(const torch::Tensor& x);
+  // reward, no gradient: [B, in_dim] -> [B, 1]
+  torch::Tensor Reward(const torch::Tensor& x, RewardTransform transform);
+
+  // One Adam step on eq. 7 (eq. 8 when policy_in includes counterfactual rows).
+  // expert_in [E, in_dim], policy_in [P, in_dim].
+  DiscriminatorMetrics Update(const torch::Tensor& expert_in, const torch::Tensor& policy_in);
+
+  void Save(const std::string& path);
+  void Load(const std::string& path);
+  const DiscriminatorConfig& Config() const { return config_; }
+
+ private:
+  struct Impl;
+  std::shared_ptr<Impl> impl_;
+  DiscriminatorConfig config_;
+};
+
+}  // namespace cfgail::gail

@@ -1,0 +1,1 @@
+# module nn: filled in by its issue

@@ -1,0 +1,46 @@
+// nn: network builders, the running observation/goal Normaliser and module save/load helpers.
+// This header is LibTorch-free so rollouts and buffers can use it; mlp.h holds the torch parts.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "cfgail/core/json.h"
+
+namespace cfgail::nn {
+
+struct NormaliserConfig {
+  double eps = 0.01;          // floor of the std (baselines norm_eps)
+  double clip_raw = 200.0;    // raw values are clipped to [-clip_raw, clip_raw] first (clip_obs)
+  double clip_range = 5.0;    // normalised values are clipped to [-clip_range, clip_range]
+};
+
+// Running mean/std over every value ever added, per dimension (sums kept in double).
+// normalise(x) = clip((clip(x, +-clip_raw) - mean) / max(std, eps), +-clip_range)
+class Normaliser {
+ public:
+  Normaliser(int dim, NormaliserConfig config = {});
+
+  int Dim() const { return dim_; }
+  // Adds n rows of `data` [n, dim] to the running sums (values clipped to +-clip_raw first) and
+  // recomputes mean and std.
+  void Update(const float* data, int n);
+  // out[n, dim] = normalise(in[n, dim]); in and out may alias.
+  void Normalise(const float* in, int n, float* out) const;
+
+  const std::vector<double>& Mean() const { return mean_; }
+  const std::vector<double>& Std() const { return std_; }
+  double Count() const { return count_; }
+
+  Json State() const;
+  // Throws Error when `state` does not match this dimension.
+  void SetState(const Json& state);
+
+ private:
+  int dim_;
+  NormaliserConfig config_;
+  std::vector<double> sum_, sumsq_, mean_, std_;
+  double count_ = 0.0;
+};
+
+}  // namespace cfgail::nn

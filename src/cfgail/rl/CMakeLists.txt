@@ -1,0 +1,1 @@
+# module rl: filled in by its issue

@@ -1,0 +1,85 @@
+// DDPG (Lillicrap et al. 2015) for goal-conditioned control, as in baselines HER: actor
+// pi(actor_in) -> tanh action, critic Q(critic_in, a), target networks with polyak averaging,
+// target clipping to [-1/(1-gamma), 0] and the action_l2 penalty. The actor's input is whatever
+// the trainer gives: (s, g) normalised for her/goalgail, the motivator m for cf-goalgail
+// (eq. 9-10). Includes LibTorch.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <string>
+#include <vector>
+
+#include "cfgail/core/json.h"
+
+namespace cfgail::rl {
+
+struct DdpgConfig {
+  std::vector<int> hidden = {256, 256, 256};  // actor and critic widths
+  double actor_lr = 1e-3;
+  double critic_lr = 1e-3;
+  double polyak = 0.95;      // target = polyak * target + (1 - polyak) * online
+  double gamma = 0.98;
+  double action_l2 = 1.0;    // weight of mean(pi^2) in the actor loss
+  bool clip_target = true;   // clip y to [-1/(1-gamma), 0] (needs rewards <= 0)
+  double clip_target_low = 0.0;   // 0: use -1/(1-gamma); else this lower bound
+  double clip_target_high = 0.0;  // upper bound of y
+  double bc_weight = 0.0;    // weight of the behaviour-cloning term on expert data (0 = off)
+
+  void Validate() const;  // throws Error on a bad value
+  Json ToJson() const;
+  static DdpgConfig FromJson(const Json& j);  // missing keys keep defaults; unknown keys are errors
+};
+
+// One update's inputs, all float32 and already normalised where they should be.
+struct DdpgBatch {
+  torch::Tensor actor_in;        // [B, actor_in_dim]
+  torch::Tensor critic_in;       // [B, critic_in_dim]   (s, g)
+  torch::Tensor actions;         // [B, action_dim]
+  torch::Tensor rewards;         // [B, 1]
+  torch::Tensor next_actor_in;   // [B, actor_in_dim]
+  torch::Tensor next_critic_in;  // [B, critic_in_dim]
+  torch::Tensor stop_bootstrap;  // [B, 1] 1 where the target is r only (success), else 0; may be undefined
+  torch::Tensor bc_actor_in;     // [E, actor_in_dim] expert inputs for the BC term; may be undefined
+  torch::Tensor bc_actions;      // [E, action_dim]
+};
+
+struct DdpgMetrics {
+  double critic_loss = 0.0;
+  double actor_loss = 0.0;
+  double q_mean = 0.0;
+  double bc_loss = 0.0;
+};
+
+class Ddpg {
+ public:
+  Ddpg(int actor_in_dim, int critic_in_dim, int action_dim, const DdpgConfig& config);
+
+  // Deterministic policy, no gradient: [B, actor_in_dim] -> [B, action_dim] in [-1, 1].
+  torch::Tensor Act(const torch::Tensor& actor_in);
+  // Fast batch-1 forward of the same weights (no autograd, no allocation per call beyond `out`).
+  void ActOne(const float* actor_in, float* action_out);
+
+  // One critic step (eq. 9) and one actor step (eq. 10); targets are not moved.
+  DdpgMetrics Update(const DdpgBatch& batch);
+  // Polyak-averages the target networks towards the online ones.
+  void UpdateTargets();
+
+  // Differentiable actor output [B, action_dim] (for counterfactual actions, eq. 8).
+  torch::Tensor ActorForward(const torch::Tensor& actor_in);
+  // Q(critic_in, a) [B, 1], no gradient.
+  torch::Tensor Q(const torch::Tensor& critic_in, const torch::Tensor& actions);
+
+  // Networks and optimiser states to/from a file; Load throws Error on a shape mismatch.
+  void Save(const std::string& path);
+  void Load(const std::string& path);
+
+  const DdpgConfig& Config() const { return config_; }
+
+ private:
+  struct Impl;
+  std::shared_ptr<Impl> impl_;
+  DdpgConfig config_;
+};
+
+}  // namespace cfgail::rl

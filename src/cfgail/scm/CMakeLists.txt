@@ -1,0 +1,1 @@
+# module scm: filled in by its issue

@@ -1,0 +1,79 @@
+// scm: the structural causal model of the paper (sections 3.1-3.2) learned as two VAEs:
+// the u-VAE q^u(u | s, g, a) with decoder d^u(u) -> (s, g, a) (eq. 4), and the m-VAE
+// q^m(m | s, g, u) with decoder d^m(m) -> (s, g, u) (eq. 5), updated alternately (Fig. 2);
+// the deterministic encoders e_u, e_m, the inference noise mu_u* (section 4.3) and the
+// counterfactual motivator m' = e_m(s, g', e_u(s, g, a)) (eq. 6). Inputs are normalised by the
+// caller. Includes LibTorch.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <string>
+#include <vector>
+
+#include "cfgail/core/json.h"
+
+namespace cfgail::scm {
+
+struct ScmConfig {
+  int u_dim = 8;                         // size of the exogenous noise u
+  int m_dim = 16;                        // size of the motivator m
+  std::vector<int> hidden = {256, 256};  // encoder and decoder widths of both VAEs
+  double lr = 1e-3;
+  double kl_weight = 1.0;                // weight of the KL term in eq. 4 and eq. 5
+  int batch_size = 256;
+  int pretrain_iterations = 2000;        // Algorithm 1, n
+  int updates_per_cycle = 10;            // finetuning steps per cycle
+
+  void Validate() const;
+  Json ToJson() const;
+  static ScmConfig FromJson(const Json& j);
+};
+
+// KL(N(mu, exp(logvar)) || N(0, I)), summed over latent dims, averaged over the batch.
+// mu, logvar [B, k] -> scalar
+torch::Tensor GaussianKl(const torch::Tensor& mu, const torch::Tensor& logvar);
+// ||recon - target||^2 summed over dims, averaged over the batch. [B, d] x [B, d] -> scalar
+torch::Tensor SquaredError(const torch::Tensor& recon, const torch::Tensor& target);
+// u = mu + exp(logvar / 2) * eps, eps ~ N(0, I) (reparameterisation) [B, k]
+torch::Tensor Reparameterise(const torch::Tensor& mu, const torch::Tensor& logvar);
+
+struct ScmMetrics {
+  double u_recon = 0.0, u_kl = 0.0;  // eq. 4 terms
+  double m_recon = 0.0, m_kl = 0.0;  // eq. 5 terms
+};
+
+class CausalModel {
+ public:
+  CausalModel(int s_dim, int g_dim, int a_dim, const ScmConfig& config);
+
+  // One alternating step (Fig. 2): update the u-VAE on (s, g, a) with eq. 4, sample u from the
+  // updated q^u, update the m-VAE on (s, g, u) with eq. 5. s [B, s_dim], g [B, g_dim], a [B, a_dim].
+  ScmMetrics Update(const torch::Tensor& s, const torch::Tensor& g, const torch::Tensor& a);
+
+  // e_u(s, g, a) = mu_u [B, u_dim], no gradient.
+  torch::Tensor EncodeU(const torch::Tensor& s, const torch::Tensor& g, const torch::Tensor& a);
+  // e_m(s, g, u) = mu_m [B, m_dim], no gradient.
+  torch::Tensor EncodeM(const torch::Tensor& s, const torch::Tensor& g, const torch::Tensor& u);
+  // eq. 6: e_m(s, g', e_u(s, g, a)) [B, m_dim].
+  torch::Tensor CounterfactualMotivator(const torch::Tensor& s, const torch::Tensor& g,
+                                        const torch::Tensor& a, const torch::Tensor& g_prime);
+  // eq. 9-10 input: e_m(s, g, mu_u*) [B, m_dim].
+  torch::Tensor Motivator(const torch::Tensor& s, const torch::Tensor& g);
+
+  // mu_u*: the running mean of e_u over all expert and policy tuples seen by
+  // UpdateInferenceNoise (section 4.3). s, g, a as in Update.
+  void UpdateInferenceNoise(const torch::Tensor& s, const torch::Tensor& g, const torch::Tensor& a);
+  torch::Tensor InferenceNoise() const;  // [u_dim]
+
+  void Save(const std::string& path);
+  void Load(const std::string& path);
+  const ScmConfig& Config() const { return config_; }
+
+ private:
+  struct Impl;
+  std::shared_ptr<Impl> impl_;
+  ScmConfig config_;
+};
+
+}  // namespace cfgail::scm

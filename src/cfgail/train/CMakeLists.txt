@@ -1,0 +1,1 @@
+# module train: filled in by its issue

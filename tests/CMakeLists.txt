@@ -1,0 +1,6 @@
+include(GoogleTest)
+foreach(module core env expert data nn rl gail scm train apps)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()

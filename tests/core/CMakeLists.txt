@@ -1,0 +1,1 @@
+cfgail_test(core_test LABEL unit SOURCES rng_test.cc files_test.cc DEPS cfgail_core)
