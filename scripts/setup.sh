@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Installs every Debian package that cfgail's build, tests, benchmarks and figures need, then
+# configures and builds into build/. Idempotent: run it again at any time.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(
+  build-essential cmake ninja-build pkg-config
+  libmujoco-dev libqhull-dev          # MuJoCo 2.2.2 (its CMake config needs qhull)
+  libtorch-dev libopenblas0-pthread   # LibTorch; without OpenBLAS it runs on the reference BLAS
+  libhdf5-dev                         # Minari-layout datasets
+  libcli11-dev nlohmann-json3-dev     # command line, JSON
+  libgtest-dev libbenchmark-dev       # tests, benchmarks
+  python3 python3-h5py python3-numpy python3-matplotlib  # dataset interop test, figures
+)
+
+# install only what is missing (apt-get update first, as a fresh machine has no lists)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  SUDO=""
+  [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  $SUDO apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+# configure and build (Release, Ninja, at most two jobs: a LibTorch unit needs > 1 GB)
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
+cmake --build build -j2
+echo "cfgail built: build/apps/cfgail/cfgail"
