@@ -21,4 +21,33 @@ void CopyParameters(const torch::nn::Module& source, torch::nn::Module& target);
 // target = polyak * target + (1 - polyak) * source, parameter by parameter.
 void PolyakUpdate(const torch::nn::Module& source, torch::nn::Module& target, double polyak);
 
+// Sets LibTorch's intra-op threads and, when LibTorch runs on OpenBLAS, OpenBLAS's own pool (which
+// torch::set_num_threads leaves alone), so "one thread" means one core.
+void SetNumThreads(int threads);
+
+// Batch-1 forward of a Linear/ReLU/Tanh Sequential from cached contiguous float weights, for
+// rollouts: no autograd, no dispatch, no allocation per call (AVX2+FMA when the CPU has it).
+// Call Refresh again after the network's weights change.
+class FastMlp {
+ public:
+  // Copies the weights of `net`; throws Error on a layer other than Linear, ReLU or Tanh.
+  void Refresh(const torch::nn::Sequential& net);
+  // [in_dim] -> [out_dim]
+  void Forward(const float* in, float* out) const;
+
+  int InDim() const { return layers_.empty() ? 0 : layers_.front().in; }
+  int OutDim() const { return layers_.empty() ? 0 : layers_.back().out; }
+
+ private:
+  enum class Post { kNone, kRelu, kTanh };
+  struct Layer {
+    int in = 0, out = 0, out_padded = 0;  // out_padded: out rounded up to a multiple of 8
+    std::vector<float> weight_t;          // [in, out_padded], transposed, zero padded
+    std::vector<float> bias;              // [out_padded]
+    Post post = Post::kNone;
+  };
+  std::vector<Layer> layers_;
+  mutable std::vector<float> buffer_a_, buffer_b_;
+};
+
 }  // namespace cfgail::nn

@@ -37,6 +37,8 @@ class Normaliser {
   void SetState(const Json& state);
 
  private:
+  void RecomputeStats();
+
   int dim_;
   NormaliserConfig config_;
   std::vector<double> sum_, sumsq_, mean_, std_;

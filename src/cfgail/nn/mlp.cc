@@ -1,0 +1,194 @@
+#include "cfgail/nn/mlp.h"
+
+#include <dlfcn.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
+#include "cfgail/core/error.h"
+
+namespace cfgail::nn {
+namespace {
+
+// y[out_padded] = b + x[in] W^T, the portable loop (axpy order, which compilers vectorise)
+void LinearPortable(const float* x, int in, const float* weight_t, const float* bias,
+                    int out_padded, float* y) {
+  std::memcpy(y, bias, out_padded * sizeof(float));
+  for (int i = 0; i < in; ++i) {
+    const float xi = x[i];
+    const float* row = weight_t + static_cast<long>(i) * out_padded;
+    for (int o = 0; o < out_padded; ++o) y[o] += xi * row[o];
+  }
+}
+
+#if defined(__x86_64__)
+// the same with AVX2+FMA, 32 outputs held in four registers across the whole input
+__attribute__((target("avx2,fma"))) void LinearAvx2(const float* x, int in, const float* weight_t,
+                                                    const float* bias, int out_padded, float* y) {
+  int o = 0;
+  for (; o + 32 <= out_padded; o += 32) {
+    __m256 a0 = _mm256_loadu_ps(bias + o), a1 = _mm256_loadu_ps(bias + o + 8);
+    __m256 a2 = _mm256_loadu_ps(bias + o + 16), a3 = _mm256_loadu_ps(bias + o + 24);
+    const float* w = weight_t + o;
+    for (int i = 0; i < in; ++i, w += out_padded) {
+      const __m256 xi = _mm256_broadcast_ss(x + i);
+      a0 = _mm256_fmadd_ps(xi, _mm256_loadu_ps(w), a0);
+      a1 = _mm256_fmadd_ps(xi, _mm256_loadu_ps(w + 8), a1);
+      a2 = _mm256_fmadd_ps(xi, _mm256_loadu_ps(w + 16), a2);
+      a3 = _mm256_fmadd_ps(xi, _mm256_loadu_ps(w + 24), a3);
+    }
+    _mm256_storeu_ps(y + o, a0);
+    _mm256_storeu_ps(y + o + 8, a1);
+    _mm256_storeu_ps(y + o + 16, a2);
+    _mm256_storeu_ps(y + o + 24, a3);
+  }
+  for (; o < out_padded; o += 8) {
+    __m256 a = _mm256_loadu_ps(bias + o);
+    const float* w = weight_t + o;
+    for (int i = 0; i < in; ++i, w += out_padded) {
+      a = _mm256_fmadd_ps(_mm256_broadcast_ss(x + i), _mm256_loadu_ps(w), a);
+    }
+    _mm256_storeu_ps(y + o, a);
+  }
+}
+
+bool HasAvx2() {
+  static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  return has;
+}
+#endif
+
+void Linear(const float* x, int in, const float* weight_t, const float* bias, int out_padded,
+            float* y) {
+#if defined(__x86_64__)
+  if (HasAvx2()) return LinearAvx2(x, in, weight_t, bias, out_padded, y);
+#endif
+  LinearPortable(x, in, weight_t, bias, out_padded, y);
+}
+
+}  // namespace
+
+torch::nn::Sequential MakeMlp(int in_dim, const std::vector<int>& hidden, int out_dim,
+                              Activation activation) {
+  if (in_dim <= 0 || out_dim <= 0) {
+    throw Error("MakeMlp: dimensions must be positive, got in " + std::to_string(in_dim) +
+                ", out " + std::to_string(out_dim));
+  }
+  // linear layers with Glorot-uniform weights and zero biases (the TF dense default baselines
+  // used), the activation between them
+  torch::nn::Sequential net;
+  int width = in_dim;
+  for (size_t i = 0; i <= hidden.size(); ++i) {
+    const int next = i < hidden.size() ? hidden[i] : out_dim;
+    if (next <= 0) throw Error("MakeMlp: hidden width must be positive");
+    torch::nn::Linear layer(width, next);
+    torch::nn::init::xavier_uniform_(layer->weight);
+    torch::nn::init::zeros_(layer->bias);
+    net->push_back(layer);
+    if (i < hidden.size()) {
+      if (activation == Activation::kRelu) {
+        net->push_back(torch::nn::ReLU());
+      } else {
+        net->push_back(torch::nn::Tanh());
+      }
+    }
+    width = next;
+  }
+  return net;
+}
+
+void CopyParameters(const torch::nn::Module& source, torch::nn::Module& target) {
+  const auto from = source.parameters();
+  const auto to = target.parameters();
+  TORCH_CHECK(from.size() == to.size(), "CopyParameters: architectures differ");
+  torch::NoGradGuard no_grad;
+  for (size_t i = 0; i < from.size(); ++i) to[i].copy_(from[i]);
+}
+
+void PolyakUpdate(const torch::nn::Module& source, torch::nn::Module& target, double polyak) {
+  const auto from = source.parameters();
+  const auto to = target.parameters();
+  TORCH_CHECK(from.size() == to.size(), "PolyakUpdate: architectures differ");
+  // target + (1 - polyak) * (source - target) = polyak * target + (1 - polyak) * source
+  torch::NoGradGuard no_grad;
+  for (size_t i = 0; i < from.size(); ++i) to[i].lerp_(from[i], 1.0 - polyak);
+}
+
+void SetNumThreads(int threads) {
+  torch::set_num_threads(threads);
+  // OpenBLAS keeps its own pool; look its setter up so builds on other BLASes still link
+  using SetThreads = void (*)(int);
+  if (auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) {
+    set(threads);
+  }
+}
+
+void FastMlp::Refresh(const torch::nn::Sequential& net) {
+  // walk the layers: each Linear starts a layer, a following ReLU/Tanh becomes its activation
+  layers_.clear();
+  torch::NoGradGuard no_grad;
+  for (const auto& child : net->children()) {
+    if (const auto* linear = child->as<torch::nn::Linear>()) {
+      const auto w = linear->weight.detach().to(torch::kFloat32).contiguous();  // [out, in]
+      Layer layer;
+      layer.out = static_cast<int>(w.size(0));
+      layer.in = static_cast<int>(w.size(1));
+      if (!layers_.empty() && layers_.back().out != layer.in) {
+        throw Error("FastMlp: layer widths do not chain");
+      }
+      layer.out_padded = (layer.out + 7) / 8 * 8;
+      layer.weight_t.assign(static_cast<size_t>(layer.in) * layer.out_padded, 0.0f);
+      layer.bias.assign(layer.out_padded, 0.0f);
+      const float* wp = w.data_ptr<float>();
+      for (int o = 0; o < layer.out; ++o) {
+        for (int i = 0; i < layer.in; ++i) {
+          layer.weight_t[static_cast<size_t>(i) * layer.out_padded + o] = wp[o * layer.in + i];
+        }
+      }
+      if (linear->bias.defined()) {
+        const auto b = linear->bias.detach().to(torch::kFloat32).contiguous();
+        std::copy(b.data_ptr<float>(), b.data_ptr<float>() + layer.out, layer.bias.begin());
+      }
+      layers_.push_back(std::move(layer));
+    } else if (child->as<torch::nn::ReLU>() || child->as<torch::nn::Tanh>()) {
+      if (layers_.empty() || layers_.back().post != Post::kNone) {
+        throw Error("FastMlp: an activation must follow a Linear layer");
+      }
+      layers_.back().post = child->as<torch::nn::ReLU>() ? Post::kRelu : Post::kTanh;
+    } else {
+      throw Error("FastMlp: unsupported layer " + child->name());
+    }
+  }
+  if (layers_.empty()) throw Error("FastMlp: the network has no Linear layer");
+  // scratch wide enough for any layer
+  size_t width = 0;
+  for (const auto& layer : layers_) {
+    width = std::max({width, static_cast<size_t>(layer.in), static_cast<size_t>(layer.out_padded)});
+  }
+  buffer_a_.assign(width, 0.0f);
+  buffer_b_.assign(width, 0.0f);
+}
+
+void FastMlp::Forward(const float* in, float* out) const {
+  TORCH_CHECK(!layers_.empty(), "FastMlp::Forward before Refresh");
+  const float* x = in;
+  float* y = buffer_a_.data();
+  for (const auto& layer : layers_) {
+    Linear(x, layer.in, layer.weight_t.data(), layer.bias.data(), layer.out_padded, y);
+    if (layer.post == Post::kRelu) {
+      for (int o = 0; o < layer.out; ++o) y[o] = std::max(y[o], 0.0f);
+    } else if (layer.post == Post::kTanh) {
+      for (int o = 0; o < layer.out; ++o) y[o] = std::tanh(y[o]);
+    }
+    x = y;
+    y = (y == buffer_a_.data()) ? buffer_b_.data() : buffer_a_.data();
+  }
+  std::copy(x, x + layers_.back().out, out);
+}
+
+}  // namespace cfgail::nn

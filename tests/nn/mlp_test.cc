@@ -1,0 +1,55 @@
+#include "cfgail/nn/mlp.h"
+
+#include <gtest/gtest.h>
+
+#include "cfgail/core/error.h"
+
+namespace cfgail::nn {
+namespace {
+
+class MlpTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    SetNumThreads(1);
+    torch::manual_seed(0);
+  }
+};
+
+TEST_F(MlpTest, ShapesAndLayers) {
+  auto net = MakeMlp(5, {7, 9}, 3);
+  EXPECT_EQ(net->size(), 5u);  // linear relu linear relu linear
+  EXPECT_EQ(net->forward(torch::zeros({4, 5})).sizes(), (std::vector<int64_t>{4, 3}));
+  EXPECT_THROW(MakeMlp(5, {0}, 3), Error);
+}
+
+TEST_F(MlpTest, CopyAndPolyak) {
+  auto a = MakeMlp(3, {4}, 2), b = MakeMlp(3, {4}, 2);
+  const auto pa = a->parameters(), pb = b->parameters();
+  const auto before = pb[0].clone();
+  PolyakUpdate(*a, *b, 0.9);
+  // b = 0.9 b + 0.1 a
+  EXPECT_TRUE(torch::allclose(pb[0], 0.9 * before + 0.1 * pa[0], 1e-6, 1e-7));
+  CopyParameters(*a, *b);
+  for (size_t i = 0; i < pa.size(); ++i) EXPECT_TRUE(pa[i].equal(pb[i]));
+}
+
+TEST_F(MlpTest, FastMlpMatchesTorch) {
+  // odd widths exercise the padded tails; tanh after the last layer like an actor
+  auto net = MakeMlp(13, {37, 64}, 5);
+  net->push_back(torch::nn::Tanh());
+  for (auto& p : net->parameters()) p.data().uniform_(-0.5, 0.5);
+  FastMlp fast;
+  fast.Refresh(net);
+  EXPECT_EQ(fast.InDim(), 13);
+  EXPECT_EQ(fast.OutDim(), 5);
+  const auto x = torch::randn({3, 13});
+  const auto y = net->forward(x);
+  for (int r = 0; r < 3; ++r) {
+    float out[5];
+    fast.Forward(x[r].contiguous().data_ptr<float>(), out);
+    for (int o = 0; o < 5; ++o) EXPECT_NEAR(out[o], y[r][o].item<float>(), 1e-5);
+  }
+}
+
+}  // namespace
+}  // namespace cfgail::nn
