@@ -1,0 +1,226 @@
+#include "cfgail/data/hdf5_io.h"
+
+#include <algorithm>
+#include <utility>
+
+#include "cfgail/core/error.h"
+
+namespace cfgail::data {
+namespace {
+
+// throws `message` when an HDF5 call reports failure (a negative id or status)
+template <typename T>
+T Check(T result, const std::string& message) {
+  if (result < 0) throw Error(message);
+  return result;
+}
+
+H5Id Own(hid_t id, H5Id::CloseFn close, const std::string& message) {
+  return H5Id(Check(id, message), close);
+}
+
+// a creation property list that records no object times, so equal input gives equal bytes
+H5Id UntimedCreationList(hid_t list_class) {
+  H5Id list = Own(H5Pcreate(list_class), H5Pclose, "HDF5: cannot create a property list");
+  Check(H5Pset_obj_track_times(list.get(), false), "HDF5: cannot set object time tracking");
+  return list;
+}
+
+// numpy's bool as h5py stores it
+H5Id BoolType() {
+  H5Id type = Own(H5Tenum_create(H5T_NATIVE_INT8), H5Tclose, "HDF5: cannot create bool type");
+  const int8_t false_value = 0;
+  const int8_t true_value = 1;
+  Check(H5Tenum_insert(type.get(), "FALSE", &false_value), "HDF5: cannot build bool type");
+  Check(H5Tenum_insert(type.get(), "TRUE", &true_value), "HDF5: cannot build bool type");
+  return type;
+}
+
+void WriteArray(hid_t parent, const std::string& name, hid_t file_type, hid_t memory_type,
+                const void* data, const std::vector<hsize_t>& shape, const std::string& where) {
+  const std::string what = where + name;
+  const int rank = static_cast<int>(shape.size());
+  // unlimited rows, one chunk holding the whole episode (chunk sizes must be positive)
+  std::vector<hsize_t> max_shape = shape;
+  max_shape[0] = H5S_UNLIMITED;
+  std::vector<hsize_t> chunk = shape;
+  for (hsize_t& extent : chunk) extent = std::max<hsize_t>(extent, 1);
+  H5Id space = Own(H5Screate_simple(rank, shape.data(), max_shape.data()), H5Sclose,
+                   what + ": cannot create dataspace " + ShapeString(shape));
+  H5Id create_list = UntimedCreationList(H5P_DATASET_CREATE);
+  Check(H5Pset_chunk(create_list.get(), rank, chunk.data()), what + ": cannot set chunking");
+  H5Id dataset = Own(H5Dcreate2(parent, name.c_str(), file_type, space.get(), H5P_DEFAULT,
+                                create_list.get(), H5P_DEFAULT),
+                     H5Dclose, what + ": cannot create dataset");
+  Check(H5Dwrite(dataset.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data),
+        what + ": write failed");
+}
+
+// opens dataset `name`, checking that it exists, has type class `type_class` and shape `shape`
+H5Id OpenArray(hid_t parent, const std::string& name, H5T_class_t type_class,
+               const std::string& type_name, const std::vector<hsize_t>& shape,
+               const std::string& where) {
+  const std::string what = where + name;
+  if (!HasLink(parent, name)) throw Error(what + ": missing field");
+  H5Id dataset = Own(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), H5Dclose,
+                     what + ": not a readable dataset (corrupt file?)");
+  H5Id type = Own(H5Dget_type(dataset.get()), H5Tclose, what + ": unreadable dtype");
+  if (H5Tget_class(type.get()) != type_class) throw Error(what + ": expected dtype " + type_name);
+  H5Id space = Own(H5Dget_space(dataset.get()), H5Sclose, what + ": unreadable shape");
+  const int rank = Check(H5Sget_simple_extent_ndims(space.get()), what + ": unreadable shape");
+  std::vector<hsize_t> actual(rank);
+  Check(H5Sget_simple_extent_dims(space.get(), actual.data(), nullptr),
+        what + ": unreadable shape");
+  if (actual != shape) {
+    throw Error(what + ": expected shape " + ShapeString(shape) + ", got " + ShapeString(actual));
+  }
+  return dataset;
+}
+
+void WriteScalarAttr(hid_t object, const std::string& name, hid_t file_type, hid_t memory_type,
+                     const void* value, const std::string& where) {
+  const std::string what = where + "attribute '" + name + "'";
+  H5Id space = Own(H5Screate(H5S_SCALAR), H5Sclose, what + ": cannot create dataspace");
+  H5Id attr =
+      Own(H5Acreate2(object, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+          H5Aclose, what + ": cannot create");
+  Check(H5Awrite(attr.get(), memory_type, value), what + ": write failed");
+}
+
+// reads a one-element integer attribute, converting it to `memory_type`
+void ReadScalarAttr(hid_t object, const std::string& name, hid_t memory_type, void* value,
+                    const std::string& where) {
+  const std::string what = where + "attribute '" + name + "'";
+  if (Check(H5Aexists(object, name.c_str()), what + ": unreadable") == 0) {
+    throw Error(what + ": missing");
+  }
+  H5Id attr = Own(H5Aopen(object, name.c_str(), H5P_DEFAULT), H5Aclose, what + ": unreadable");
+  H5Id type = Own(H5Aget_type(attr.get()), H5Tclose, what + ": unreadable dtype");
+  H5Id space = Own(H5Aget_space(attr.get()), H5Sclose, what + ": unreadable shape");
+  if (H5Tget_class(type.get()) != H5T_INTEGER || H5Sget_simple_extent_npoints(space.get()) != 1) {
+    throw Error(what + ": expected one integer");
+  }
+  Check(H5Aread(attr.get(), memory_type, value), what + ": read failed");
+}
+
+}  // namespace
+
+H5Id::H5Id(H5Id&& other) noexcept
+    : id_(std::exchange(other.id_, H5I_INVALID_HID)), close_(other.close_) {}
+
+H5Id& H5Id::operator=(H5Id&& other) noexcept {
+  if (this != &other) {
+    if (id_ >= 0 && close_ != nullptr) close_(id_);
+    id_ = std::exchange(other.id_, H5I_INVALID_HID);
+    close_ = other.close_;
+  }
+  return *this;
+}
+
+H5Id::~H5Id() {
+  if (id_ >= 0 && close_ != nullptr) close_(id_);
+}
+
+void SilenceHdf5Errors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
+H5Id CreateHdf5File(const std::string& path) {
+  SilenceHdf5Errors();
+  H5Id create_list = UntimedCreationList(H5P_FILE_CREATE);
+  return Own(H5Fcreate(path.c_str(), H5F_ACC_EXCL, create_list.get(), H5P_DEFAULT), H5Fclose,
+             path + ": cannot create HDF5 file");
+}
+
+H5Id OpenHdf5File(const std::string& path) {
+  SilenceHdf5Errors();
+  return Own(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose,
+             path + ": not a readable HDF5 file (corrupt or truncated)");
+}
+
+H5Id CreateGroup(hid_t parent, const std::string& name, const std::string& where) {
+  H5Id create_list = UntimedCreationList(H5P_GROUP_CREATE);
+  return Own(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, create_list.get(), H5P_DEFAULT),
+             H5Gclose, where + name + ": cannot create group");
+}
+
+H5Id OpenGroup(hid_t parent, const std::string& name, const std::string& where) {
+  if (!HasLink(parent, name)) throw Error(where + name + ": missing group");
+  return Own(H5Gopen2(parent, name.c_str(), H5P_DEFAULT), H5Gclose,
+             where + name + ": not a readable group (corrupt file?)");
+}
+
+bool HasLink(hid_t parent, const std::string& name) {
+  return H5Lexists(parent, name.c_str(), H5P_DEFAULT) > 0;
+}
+
+hsize_t CountLinks(hid_t group, const std::string& where) {
+  H5G_info_t info;
+  Check(H5Gget_info(group, &info), where + ": unreadable group");
+  return info.nlinks;
+}
+
+void WriteDoubles(hid_t parent, const std::string& name, const std::vector<double>& values,
+                  const std::vector<hsize_t>& shape, const std::string& where) {
+  WriteArray(parent, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, values.data(), shape, where);
+}
+
+void WriteBools(hid_t parent, const std::string& name, const std::vector<uint8_t>& values,
+                const std::string& where) {
+  const std::vector<int8_t> bytes(values.begin(), values.end());
+  H5Id type = BoolType();
+  WriteArray(parent, name, type.get(), type.get(), bytes.data(), {bytes.size()}, where);
+}
+
+std::vector<double> ReadDoubles(hid_t parent, const std::string& name,
+                                const std::vector<hsize_t>& shape, const std::string& where) {
+  H5Id dataset = OpenArray(parent, name, H5T_FLOAT, "float", shape, where);
+  hsize_t count = 1;
+  for (hsize_t extent : shape) count *= extent;
+  std::vector<double> values(count);
+  Check(H5Dread(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),
+        where + name + ": read failed (corrupt data)");
+  return values;
+}
+
+std::vector<uint8_t> ReadBools(hid_t parent, const std::string& name, hsize_t length,
+                               const std::string& where) {
+  H5Id dataset = OpenArray(parent, name, H5T_ENUM, "bool", {length}, where);
+  H5Id type = BoolType();
+  std::vector<int8_t> bytes(length);
+  Check(H5Dread(dataset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data()),
+        where + name + ": read failed (expected bool values FALSE/TRUE)");
+  return std::vector<uint8_t>(bytes.begin(), bytes.end());
+}
+
+void WriteInt64Attr(hid_t object, const std::string& name, int64_t value,
+                    const std::string& where) {
+  WriteScalarAttr(object, name, H5T_STD_I64LE, H5T_NATIVE_INT64, &value, where);
+}
+
+void WriteUint64Attr(hid_t object, const std::string& name, uint64_t value,
+                     const std::string& where) {
+  WriteScalarAttr(object, name, H5T_STD_U64LE, H5T_NATIVE_UINT64, &value, where);
+}
+
+int64_t ReadInt64Attr(hid_t object, const std::string& name, const std::string& where) {
+  int64_t value = 0;
+  ReadScalarAttr(object, name, H5T_NATIVE_INT64, &value, where);
+  return value;
+}
+
+uint64_t ReadUint64Attr(hid_t object, const std::string& name, uint64_t fallback,
+                        const std::string& where) {
+  if (H5Aexists(object, name.c_str()) <= 0) return fallback;
+  uint64_t value = 0;
+  ReadScalarAttr(object, name, H5T_NATIVE_UINT64, &value, where);
+  return value;
+}
+
+std::string ShapeString(const std::vector<hsize_t>& shape) {
+  std::string text = "[";
+  for (size_t i = 0; i < shape.size(); ++i) {
+    text += (i > 0 ? ", " : "") + std::to_string(shape[i]);
+  }
+  return text + "]";
+}
+
+}  // namespace cfgail::data
