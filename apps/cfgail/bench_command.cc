@@ -1,0 +1,69 @@
+// `cfgail bench [env|update|all]`: throughput tables, each row beside its limit.
+#include <cstdio>
+#include <iostream>
+
+#include "bench/bench.h"
+#include "cfgail/core/error.h"
+#include "commands.h"
+
+namespace cfgail::app {
+namespace {
+
+void PrintEnvTable(const Json& j) {
+  std::printf("%-20s %16s %18s %8s\n", "task", "env steps/s", "limit steps/s", "ratio");
+  for (const auto& [task, row] : j.at("tasks").items()) {
+    std::printf("%-20s %16.0f %18.0f %8.3f\n", task.c_str(), row.at("env_steps_per_s").get<double>(),
+                row.at("limit_steps_per_s").get<double>(), row.at("ratio").get<double>());
+  }
+}
+
+void PrintUpdateTable(const Json& j) {
+  std::printf("%-14s %12s   %s\n", "method", "updates/s", "time split (ms per update)");
+  for (const auto& [method, row] : j.at("methods").items()) {
+    std::string split;
+    for (const auto& [part, ms] : row.at("split_ms").items()) {
+      char buf[64];
+      std::snprintf(buf, sizeof(buf), "%s %.3f  ", part.c_str(), ms.get<double>());
+      split += buf;
+    }
+    std::printf("%-14s %12.1f   %s\n", method.c_str(), row.at("updates_per_s").get<double>(),
+                split.c_str());
+  }
+  for (const char* key : {"act_one_us", "act_torch_us"}) {
+    if (j.contains(key)) std::printf("%-14s %12.2f us\n", key, j.at(key).get<double>());
+  }
+}
+
+}  // namespace
+
+void AddBenchCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "bench", "Throughput: env steps/s vs raw mj_step (env), DDPG/GAIL/SCM updates/s (update)");
+  auto what = std::make_shared<std::string>("all");
+  auto json = std::make_shared<bool>(false);
+  auto options = std::make_shared<bench::BenchOptions>();
+  cmd->add_option("what", *what, "env | update | all")
+      ->check(CLI::IsMember({"env", "update", "all"}))
+      ->capture_default_str();
+  cmd->add_option("--seconds", options->seconds, "Measuring time per row and repeat")
+      ->capture_default_str();
+  cmd->add_option("--repeats", options->repeats, "Repeats per row (the median is reported)")
+      ->capture_default_str();
+  cmd->add_flag("--json", *json, "Print one JSON object");
+  cmd->callback([=] {
+    if (options->seconds <= 0 || options->repeats <= 0) {
+      throw Error("--seconds and --repeats must be positive");
+    }
+    Json out;
+    if (*what != "update") out["env"] = bench::BenchEnv(*options);
+    if (*what != "env") out["update"] = bench::BenchUpdate(*options);
+    if (*json) {
+      std::cout << (*what == "all" ? out : out.begin().value()).dump(2) << std::endl;
+      return;
+    }
+    if (out.contains("env")) PrintEnvTable(out["env"]);
+    if (out.contains("update")) PrintUpdateTable(out["update"]);
+  });
+}
+
+}  // namespace cfgail::app

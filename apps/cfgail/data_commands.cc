@@ -1,0 +1,80 @@
+// `cfgail demos` records expert demonstrations into a Minari-layout dataset; `cfgail inspect`
+// validates one and prints its summary.
+#include <cstdio>
+#include <iostream>
+
+#include "cfgail/core/error.h"
+#include "cfgail/core/progress.h"
+#include "cfgail/data/minari_dataset.h"
+#include "cfgail/env/goal_env.h"
+#include "cfgail/expert/policy.h"
+#include "cfgail/train/rollout.h"
+#include "commands.h"
+
+namespace cfgail::app {
+namespace {
+
+void PrintSummary(const data::DatasetSummary& s, bool json) {
+  if (json) {
+    std::cout << data::SummaryToJson(s).dump() << std::endl;
+    return;
+  }
+  std::printf("env           %s\nepisodes      %d\nsteps         %ld\n", s.env.c_str(), s.episodes,
+              s.steps);
+  std::printf("dims          obs %d, goal %d, action %d\n", s.obs_dim, s.goal_dim, s.action_dim);
+  std::printf("success rate  %.3f (final step)\nmean return   %.2f\n", s.success_rate,
+              s.mean_return);
+}
+
+}  // namespace
+
+void AddDemosCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand("demos", "Record scripted-expert demonstrations (Minari HDF5)");
+  auto env_name = std::make_shared<std::string>("FetchPush");
+  auto episodes = std::make_shared<int>(10);
+  auto seed = std::make_shared<uint64_t>(0);
+  auto out = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  cmd->add_option("--env", *env_name, "Task: FetchReach, FetchPush, FetchPickAndPlace, FetchSlide")
+      ->capture_default_str();
+  cmd->add_option("--episodes", *episodes, "Number of episodes to record (> 0)")
+      ->capture_default_str();
+  cmd->add_option("--seed", *seed, "Seed; episode i resets with a seed split from it")
+      ->capture_default_str();
+  cmd->add_option("--out", *out, "Dataset folder to write (<out>/data/main_data.hdf5)")->required();
+  cmd->add_flag("--json", *json, "Print one JSON object (episodes, steps, success_rate) on stdout");
+  cmd->callback([=] {
+    if (*episodes <= 0) {
+      throw Error("--episodes must be a positive integer, got " + std::to_string(*episodes));
+    }
+    auto env = env::MakeEnv(*env_name);
+    auto expert = expert::MakeExpert(*env);
+    // record with a progress line, one episode at a time
+    std::vector<data::Episode> recorded;
+    ProgressLine progress("episode", *episodes);
+    int successes = 0;
+    for (int i = 0; i < *episodes; ++i) {
+      recorded.push_back(train::RunEpisode(*env, *expert, SplitSeed(*seed, i)));
+      successes += recorded.back().FinalSuccess();
+      progress.Update(i + 1, "success " + std::to_string(successes) + "/" + std::to_string(i + 1));
+    }
+    progress.Finish();
+    data::WriteDataset(*out, train::DatasetInfoFor(*env, expert->Name()), recorded);
+    const data::DatasetSummary summary = data::Summarise(data::ReadDataset(*out, *env_name));
+    if (!*json) std::printf("wrote %s\n", out->c_str());
+    PrintSummary(summary, *json);
+  });
+}
+
+void AddInspectCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand("inspect", "Validate a Minari-layout dataset and summarise it");
+  auto dir = std::make_shared<std::string>();
+  auto env_name = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  cmd->add_option("dir", *dir, "Dataset folder (holding data/main_data.hdf5)")->required();
+  cmd->add_option("--env", *env_name, "Fail unless the dataset belongs to this task");
+  cmd->add_flag("--json", *json, "Print the summary as one JSON object");
+  cmd->callback([=] { PrintSummary(data::Summarise(data::ReadDataset(*dir, *env_name)), *json); });
+}
+
+}  // namespace cfgail::app

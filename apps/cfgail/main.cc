@@ -1,0 +1,33 @@
+// cfgail: goal-conditioned imitation learning with counterfactual data from a structural causal
+// model. Entry point: subcommands, and one error path (message on stderr, exit code 1).
+#include <cstdio>
+#include <exception>
+
+#include "cfgail/core/error.h"
+#include "commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "cfgail: learn goal-conditioned robot policies from a few demonstrations, with rewards\n"
+      "improved by counterfactual data from a structural causal model (cf-goalgail), beside the\n"
+      "GoalGAIL and DDPG+HER baselines, on MuJoCo Fetch tasks.\n"
+      "Run `cfgail train` alone for the full method on FetchPush from 10 recorded demos."};
+  app.require_subcommand(1);
+  cfgail::app::AddDemosCommand(app);
+  cfgail::app::AddInspectCommand(app);
+  cfgail::app::AddTrainCommand(app);
+  cfgail::app::AddEvalCommand(app);
+  cfgail::app::AddBenchCommand(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const cfgail::Error& e) {
+    std::fprintf(stderr, "cfgail: error: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cfgail: internal error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

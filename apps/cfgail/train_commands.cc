@@ -1,0 +1,122 @@
+// `cfgail train` starts or resumes a run of any method; `cfgail eval` scores a run's checkpoint.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "cfgail/core/error.h"
+#include "cfgail/core/json.h"
+#include "cfgail/train/config.h"
+#include "cfgail/train/trainer.h"
+#include "commands.h"
+
+namespace cfgail::app {
+namespace {
+
+struct TrainArgs {
+  std::string env = "FetchPush";
+  std::string method = "cf-goalgail";
+  int epochs = 0;
+  uint64_t seed = 0;
+  int threads = 1;
+  std::string run, demos, config_file, resume;
+  int num_demos = 0;
+  std::vector<std::string> overrides;
+  int stop_after = 0;
+  bool quiet = false;
+};
+
+// the resolved config: defaults < --config file < explicit flags < --set overrides
+train::TrainConfig ResolveConfig(const TrainArgs& args, const CLI::App& cmd) {
+  Json j = args.config_file.empty() ? Json::object() : ReadJsonFile(args.config_file);
+  if (!j.is_object()) throw Error(args.config_file + ": expected a JSON object");
+  auto given = [&](const char* flag) { return cmd.count(flag) > 0; };
+  if (given("--env") || !j.contains("env")) j["env"] = args.env;
+  if (given("--method") || !j.contains("method")) j["method"] = args.method;
+  if (given("--seed")) j["seed"] = args.seed;
+  if (given("--threads")) j["threads"] = args.threads;
+  if (given("--epochs")) j["epochs"] = args.epochs;
+  if (given("--demos")) j["demos"] = args.demos;
+  if (given("--num-demos")) j["num_demos"] = args.num_demos;
+  for (const std::string& o : args.overrides) train::ApplyOverride(j, o);
+  train::TrainConfig config = train::TrainConfig::FromJson(j);
+  config.Validate();
+  return config;
+}
+
+}  // namespace
+
+void AddTrainCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "train",
+      "Train a policy (her | goalgail | cf-goalgail) into a run directory, or --resume one.\n"
+      "With no arguments: cf-goalgail on FetchPush from 10 recorded expert demos, 50 epochs.");
+  auto args = std::make_shared<TrainArgs>();
+  cmd->add_option("--env", args->env, "Task: FetchReach, FetchPush, FetchPickAndPlace, FetchSlide")
+      ->capture_default_str();
+  cmd->add_option("--method", args->method,
+                  "her (DDPG+HER, env reward), goalgail (D reward, Ding et al. 2019), "
+                  "cf-goalgail (the paper: SCM counterfactuals, policy on the motivator)")
+      ->capture_default_str();
+  cmd->add_option("--epochs", args->epochs, "Epochs of 50 cycles (default 50)");
+  cmd->add_option("--seed", args->seed, "The one seed of every RNG (env, exploration, torch)");
+  cmd->add_option("--threads", args->threads, "LibTorch threads (default 1)");
+  cmd->add_option("--run", args->run, "Run directory (default runs/<env>-<method>-s<seed>)");
+  cmd->add_option("--demos", args->demos,
+                  "Minari dataset of demonstrations (default: record --num-demos with the expert)");
+  cmd->add_option("--num-demos", args->num_demos, "Demonstrations to record (default 10)");
+  cmd->add_option("--config", args->config_file, "JSON file of config keys (see a run's config.json)");
+  cmd->add_option("--set", args->overrides,
+                  "Override a config key, repeatable: --set cf_sigma=0.1 --set ddpg.gamma=0.95");
+  cmd->add_option("--resume", args->resume, "Continue the run in this directory from its checkpoint");
+  cmd->add_option("--stop-after", args->stop_after, "Stop after this many epochs of this call");
+  cmd->add_flag("--quiet", args->quiet, "No progress line");
+  cmd->callback([args, cmd] {
+    std::unique_ptr<train::Trainer> trainer;
+    std::filesystem::path run_dir;
+    if (!args->resume.empty()) {
+      run_dir = args->resume;
+      trainer = train::Trainer::Resume(run_dir);
+      std::fprintf(stderr, "resuming %s at epoch %d of %d\n", run_dir.c_str(),
+                   trainer->EpochsDone(), trainer->Config().epochs);
+    } else {
+      const train::TrainConfig config = ResolveConfig(*args, *cmd);
+      run_dir = args->run.empty() ? std::filesystem::path("runs") /
+                                        (config.env + "-" + config.method + "-s" +
+                                         std::to_string(config.seed))
+                                  : std::filesystem::path(args->run);
+      // the hyperparameters as a table at start
+      std::fprintf(stderr, "run %s\n%s\n", run_dir.c_str(), config.ToJson().dump(2).c_str());
+      trainer = train::Trainer::Create(config, run_dir, "cfgail train");
+    }
+    trainer->Train(args->stop_after, args->quiet);
+    std::printf("run directory: %s\nprogress:      %s\nepochs done:   %d/%d\n"
+                "test success:  %.2f (last epoch)\n",
+                run_dir.c_str(), (run_dir / "progress.csv").c_str(), trainer->EpochsDone(),
+                trainer->Config().epochs, trainer->LastTestSuccess());
+  });
+}
+
+void AddEvalCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand("eval", "Success rate of a run's checkpoint (writes eval.json)");
+  auto dir = std::make_shared<std::string>();
+  auto episodes = std::make_shared<int>(100);
+  auto seed = std::make_shared<uint64_t>(1000003);
+  auto json = std::make_shared<bool>(false);
+  cmd->add_option("dir", *dir, "Run directory")->required();
+  cmd->add_option("--episodes", *episodes, "Test episodes (> 0)")->capture_default_str();
+  cmd->add_option("--seed", *seed, "Seed of the test episodes")->capture_default_str();
+  cmd->add_flag("--json", *json, "Print the result as one JSON object");
+  cmd->callback([=] {
+    const Json result = train::EvaluateRun(*dir, *episodes, *seed);
+    if (*json) {
+      std::cout << result.dump() << std::endl;
+    } else {
+      std::printf("%s (%s on %s, epoch %d): success rate %.3f over %d episodes\n", dir->c_str(),
+                  result["method"].get<std::string>().c_str(),
+                  result["env"].get<std::string>().c_str(), result["epoch"].get<int>(),
+                  result["success_rate"].get<double>(), *episodes);
+    }
+  });
+}
+
+}  // namespace cfgail::app

@@ -1,0 +1,79 @@
+// train: composes every module into Algorithm 1 (the paper) and its special cases her and
+// goalgail: the resolved TrainConfig, the Trainer, rollouts and recording, evaluation, the run
+// directory (config.json, progress.csv, rewards/, checkpoint/) and resume.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "cfgail/core/json.h"
+#include "cfgail/gail/discriminator.h"
+#include "cfgail/nn/normaliser.h"
+#include "cfgail/rl/ddpg.h"
+#include "cfgail/scm/causal_model.h"
+
+namespace cfgail::train {
+
+// The training methods of `--method`.
+enum class Method { kHer, kGoalGail, kCfGoalGail };
+Method ParseMethod(const std::string& name);  // "her", "goalgail", "cf-goalgail"
+std::string MethodName(Method method);
+const std::vector<std::string>& MethodNames();
+
+// Every setting of a run; written fully resolved into <run>/config.json. Defaults follow the
+// baselines HER settings (DESIGN.md "Methods").
+struct TrainConfig {
+  std::string env = "FetchPush";
+  std::string method = "cf-goalgail";
+  uint64_t seed = 0;
+  int threads = 1;                 // LibTorch threads of this process
+
+  // loop sizes (an epoch = cycles x (episodes_per_cycle rollouts, updates_per_cycle updates))
+  int epochs = 50;
+  int cycles = 50;
+  int episodes_per_cycle = 2;
+  int updates_per_cycle = 40;
+  int batch_size = 256;
+  int test_episodes = 10;
+  int buffer_episodes = 20000;     // 1e6 transitions of 50 steps
+
+  // exploration and relabelling
+  double noise_eps = 0.2;          // Gaussian action noise std (of max action 1)
+  double random_eps = 0.3;         // probability of a uniformly random action
+  double future_p = 0.8;           // HER 'future' share, replay_k = 4
+
+  // demonstrations (goalgail, cf-goalgail)
+  std::string demos;               // dataset folder; empty: record num_demos with the expert
+  int num_demos = 10;
+  std::string reward = "d";        // D -> reward transform: d | log-d | neg-log-1m-d
+  int expert_mix = 0;              // expert transitions appended to each DDPG batch
+  bool stop_bootstrap_on_success = false;  // y = r where the (relabelled) goal is reached
+
+  // the paper's method (cf-goalgail)
+  double cf_sigma = 0.05;          // std (m) of g' ~ N(g, diag(sigma^2)), eq. 8
+  double cf_per_sample = 1.0;      // counterfactual rows per policy row on D's policy side
+  std::string cf_source = "policy";  // policy (Algorithm 1) | expert (section 4.2)
+
+  // logging
+  int reward_samples = 512;        // D samples per side written to rewards/epoch_<k>.csv
+  std::vector<int> trajectory_epochs;  // epochs (1-based) whose per-step D is written (Fig. 6); empty: first, middle, last
+
+  nn::NormaliserConfig normaliser;
+  rl::DdpgConfig ddpg;
+  gail::DiscriminatorConfig discriminator;
+  scm::ScmConfig scm;
+
+  // Throws Error naming the key and the expected value.
+  void Validate() const;
+  Json ToJson() const;
+  // Missing keys keep their defaults; unknown keys are errors.
+  static TrainConfig FromJson(const Json& j);
+  Method GetMethod() const { return ParseMethod(method); }
+  bool UsesDemos() const { return GetMethod() != Method::kHer; }
+};
+
+// Applies "a.b=value" (value parsed as JSON, else taken as a string) to a config JSON object.
+void ApplyOverride(Json& config, const std::string& assignment);
+
+}  // namespace cfgail::train

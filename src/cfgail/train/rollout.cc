@@ -1,0 +1,91 @@
+#include "cfgail/train/rollout.h"
+
+#include <algorithm>
+
+namespace cfgail::train {
+namespace {
+
+// appends one goal observation to the episode's (T+1)-row arrays
+void AppendObservation(const env::GoalObservation& obs, bool success, data::Episode& episode) {
+  episode.observations.insert(episode.observations.end(), obs.observation.begin(),
+                              obs.observation.end());
+  episode.achieved_goals.insert(episode.achieved_goals.end(), obs.achieved_goal.begin(),
+                                obs.achieved_goal.end());
+  episode.desired_goals.insert(episode.desired_goals.end(), obs.desired_goal.begin(),
+                               obs.desired_goal.end());
+  episode.success.push_back(success ? 1 : 0);
+}
+
+}  // namespace
+
+data::Episode RunEpisode(env::GoalEnv& env, expert::Policy& policy, uint64_t seed) {
+  data::Episode episode;
+  episode.obs_dim = env.ObsDim();
+  episode.goal_dim = env.GoalDim();
+  episode.action_dim = env.ActionDim();
+  episode.seed = seed;
+  env::GoalObservation obs = env.Reset(seed);
+  policy.Reset();
+  AppendObservation(obs, env::GoalReached(obs.achieved_goal.data(), obs.desired_goal.data(),
+                                          env.GoalDim(), env.DistanceThreshold()),
+                    episode);
+  // step until the time limit truncates the episode (Fetch tasks never terminate)
+  for (int t = 0; t < env.MaxEpisodeSteps(); ++t) {
+    const std::vector<double> action = policy.Act(obs);
+    env::StepResult step = env.Step(action);
+    episode.actions.insert(episode.actions.end(), action.begin(), action.end());
+    episode.rewards.push_back(step.reward);
+    episode.terminations.push_back(step.terminated ? 1 : 0);
+    episode.truncations.push_back(step.truncated || t + 1 == env.MaxEpisodeSteps() ? 1 : 0);
+    AppendObservation(step.obs, step.is_success, episode);
+    obs = std::move(step.obs);
+    if (step.terminated) break;
+  }
+  // clip recorded actions to the range the env applied
+  for (double& a : episode.actions) a = std::clamp(a, -1.0, 1.0);
+  return episode;
+}
+
+std::vector<data::Episode> RunEpisodes(env::GoalEnv& env, expert::Policy& policy, int count,
+                                       uint64_t seed) {
+  std::vector<data::Episode> episodes;
+  episodes.reserve(count);
+  for (int i = 0; i < count; ++i) episodes.push_back(RunEpisode(env, policy, SplitSeed(seed, i)));
+  return episodes;
+}
+
+data::DatasetInfo DatasetInfoFor(const env::GoalEnv& env, const std::string& algorithm) {
+  data::DatasetInfo info;
+  info.dataset_id = "cfgail/" + env.Name() + "/" + algorithm + "-v0";
+  info.env_name = env.Name();
+  info.algorithm_name = algorithm;
+  info.author = "cfgail";
+  info.obs_dim = env.ObsDim();
+  info.goal_dim = env.GoalDim();
+  info.action_dim = env.ActionDim();
+  info.max_episode_steps = env.MaxEpisodeSteps();
+  return info;
+}
+
+double SuccessRate(const std::vector<data::Episode>& episodes) {
+  if (episodes.empty()) return 0.0;
+  const auto successes = std::count_if(episodes.begin(), episodes.end(),
+                                       [](const data::Episode& e) { return e.FinalSuccess(); });
+  return static_cast<double>(successes) / static_cast<double>(episodes.size());
+}
+
+ExplorationPolicy::ExplorationPolicy(expert::Policy& base, double noise_eps, double random_eps,
+                                     Rng& rng)
+    : base_(base), noise_eps_(noise_eps), random_eps_(random_eps), rng_(rng) {}
+
+std::vector<double> ExplorationPolicy::Act(const env::GoalObservation& obs) {
+  std::vector<double> action = base_.Act(obs);
+  // a uniformly random action with probability random_eps, else Gaussian noise on the policy's
+  const bool random = rng_.Uniform01() < random_eps_;
+  for (double& a : action) {
+    a = random ? rng_.Uniform(-1.0, 1.0) : std::clamp(a + noise_eps_ * rng_.Normal(), -1.0, 1.0);
+  }
+  return action;
+}
+
+}  // namespace cfgail::train

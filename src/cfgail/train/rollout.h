@@ -1,0 +1,44 @@
+// Rollouts: run a Policy in a GoalEnv and record the episode (the recorder of demos and the
+// evaluator of trained policies), and the exploration wrapper used while training.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "cfgail/core/rng.h"
+#include "cfgail/data/episode.h"
+#include "cfgail/data/minari_dataset.h"
+#include "cfgail/env/goal_env.h"
+#include "cfgail/expert/policy.h"
+
+namespace cfgail::train {
+
+// Runs one full episode (env.MaxEpisodeSteps() steps) from env.Reset(seed) and records it.
+data::Episode RunEpisode(env::GoalEnv& env, expert::Policy& policy, uint64_t seed);
+
+// Runs `count` episodes with seeds SplitSeed(seed, i), i = 0..count-1.
+std::vector<data::Episode> RunEpisodes(env::GoalEnv& env, expert::Policy& policy, int count,
+                                       uint64_t seed);
+
+// Dataset metadata for episodes of `env` recorded by the policy named `algorithm`.
+data::DatasetInfo DatasetInfoFor(const env::GoalEnv& env, const std::string& algorithm);
+
+// Share of episodes whose final observation is a success.
+double SuccessRate(const std::vector<data::Episode>& episodes);
+
+// Exploration of baselines HER: with probability random_eps a uniform random action, otherwise
+// the wrapped policy's action plus N(0, noise_eps^2) noise, clipped to [-1, 1].
+class ExplorationPolicy : public expert::Policy {
+ public:
+  ExplorationPolicy(expert::Policy& base, double noise_eps, double random_eps, Rng& rng);
+  void Reset() override { base_.Reset(); }
+  std::vector<double> Act(const env::GoalObservation& obs) override;
+  std::string Name() const override { return base_.Name() + "+exploration"; }
+
+ private:
+  expert::Policy& base_;
+  double noise_eps_, random_eps_;
+  Rng& rng_;
+};
+
+}  // namespace cfgail::train

@@ -1,0 +1,73 @@
+#include "cfgail/train/run_files.h"
+
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+
+#include "cfgail/core/files.h"
+
+namespace cfgail::train {
+
+void StoreEpisode(const data::Episode& episode, rl::ReplayBuffer& buffer) {
+  const int steps = episode.Steps();
+  auto to_float = [](const std::vector<double>& v, size_t count) {
+    return std::vector<float>(v.begin(), v.begin() + static_cast<long>(count));
+  };
+  const std::vector<float> obs = to_float(episode.observations, episode.observations.size());
+  const std::vector<float> achieved = to_float(episode.achieved_goals, episode.achieved_goals.size());
+  // the goal of step t is the desired goal observed before it, rows 0..T-1
+  const std::vector<float> goals =
+      to_float(episode.desired_goals, static_cast<size_t>(steps) * episode.goal_dim);
+  const std::vector<float> actions = to_float(episode.actions, episode.actions.size());
+  buffer.StoreEpisode(obs.data(), achieved.data(), goals.data(), actions.data());
+}
+
+void WriteCsv(const std::filesystem::path& path, const std::vector<std::string>& columns,
+              const std::vector<Metrics>& rows) {
+  std::ostringstream out;
+  out << std::setprecision(8);
+  for (size_t c = 0; c < columns.size(); ++c) out << (c ? "," : "") << columns[c];
+  out << "\n";
+  for (const Metrics& row : rows) {
+    for (size_t c = 0; c < columns.size(); ++c) {
+      if (c) out << ",";
+      const auto it = row.find(columns[c]);
+      if (it != row.end() && std::isfinite(it->second)) out << it->second;
+    }
+    out << "\n";
+  }
+  WriteFileAtomic(path, out.str());
+}
+
+void WriteRewardSamples(const std::filesystem::path& path, const RewardSamples& samples) {
+  std::ostringstream out;
+  out << std::setprecision(6) << "source,d\n";
+  for (float d : samples.expert) out << "expert," << d << "\n";
+  for (float d : samples.policy) out << "policy," << d << "\n";
+  for (float d : samples.counterfactual) out << "counterfactual," << d << "\n";
+  WriteFileAtomic(path, out.str());
+}
+
+void WriteTrajectoryRewards(const std::filesystem::path& path,
+                            const std::map<std::string, std::vector<float>>& by_kind) {
+  std::ostringstream out;
+  out << std::setprecision(6) << "kind,t,d\n";
+  for (const auto& [kind, values] : by_kind) {
+    for (size_t t = 0; t < values.size(); ++t) out << kind << "," << t << "," << values[t] << "\n";
+  }
+  WriteFileAtomic(path, out.str());
+}
+
+std::pair<double, double> MeanStd(const std::vector<float>& values) {
+  if (values.empty()) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    return {nan, nan};
+  }
+  double sum = 0.0, sumsq = 0.0;
+  for (float v : values) sum += v, sumsq += static_cast<double>(v) * v;
+  const double mean = sum / values.size();
+  return {mean, std::sqrt(std::max(0.0, sumsq / values.size() - mean * mean))};
+}
+
+}  // namespace cfgail::train

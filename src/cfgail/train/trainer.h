@@ -1,0 +1,52 @@
+// Trainer: Algorithm 1 end to end for every method (her, goalgail, cf-goalgail) over a run
+// directory: config.json (resolved), run.json (commit, command), demos/ (the demonstrations used,
+// Minari layout), progress.csv (one row per epoch), rewards/ (D samples and per-step D along
+// trajectories), checkpoint/ (written atomically every epoch; Resume continues from it).
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "cfgail/core/json.h"
+#include "cfgail/train/config.h"
+
+namespace cfgail::train {
+
+class Trainer {
+ public:
+  // Starts a new run in `run_dir`; throws Error when it already holds one. `command` is stored in
+  // run.json. Records the demos (or reads config.demos) and pretrains the SCM.
+  static std::unique_ptr<Trainer> Create(const TrainConfig& config,
+                                         const std::filesystem::path& run_dir,
+                                         const std::string& command = "");
+  // Continues the run in `run_dir` from its last checkpoint; throws Error when `run_dir` is not
+  // a run or its checkpoint is corrupt or does not match its config.
+  static std::unique_ptr<Trainer> Resume(const std::filesystem::path& run_dir);
+  ~Trainer();
+
+  // Trains until the config's epochs are done; with stop_after > 0, stops after that many epochs
+  // of this call. A progress line goes to stderr unless quiet.
+  void Train(int stop_after = 0, bool quiet = false);
+
+  int EpochsDone() const;
+  const TrainConfig& Config() const;
+  // the last epoch's test success rate (0 before the first epoch)
+  double LastTestSuccess() const;
+  // Success rate of the current deterministic policy over `episodes` episodes seeded from `seed`.
+  double Evaluate(int episodes, uint64_t seed);
+
+ private:
+  struct Impl;
+  explicit Trainer(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+// Loads the checkpoint of `run_dir`, runs `episodes` deterministic test episodes (seeds from
+// `seed`) and writes <run_dir>/eval.json. Returns {"success_rate", "episodes", "epoch", ...}.
+Json EvaluateRun(const std::filesystem::path& run_dir, int episodes, uint64_t seed);
+
+// The progress.csv columns, in order.
+const std::vector<std::string>& ProgressColumns();
+
+}  // namespace cfgail::train
