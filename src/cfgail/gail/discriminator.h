@@ -5,6 +5,7 @@
 
 #include <torch/torch.h>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,13 @@ struct DiscriminatorConfig {
 // counterfactual) tuples towards 0. expert_logits [E, 1], policy_logits [P, 1] -> scalar
 // = mean_E softplus(-l) / 2 + mean_P softplus(l) / 2 (each side weighted equally).
 torch::Tensor GailLoss(const torch::Tensor& expert_logits, const torch::Tensor& policy_logits);
+
+// WGAN-GP style penalty (Gulrajani et al. 2017, as GoalGAIL used):
+// mean over x_hat = eps * expert + (1 - eps) * policy, eps ~ U(0, 1) per row, of
+// (||grad_x logits(x_hat)|| - 1)^2. When E != P, max(E, P) pairs are drawn with replacement.
+// expert_in [E, d], policy_in [P, d] -> scalar (differentiable w.r.t. the parameters of `logits`)
+torch::Tensor GradientPenalty(const std::function<torch::Tensor(const torch::Tensor&)>& logits,
+                              const torch::Tensor& expert_in, const torch::Tensor& policy_in);
 
 // Reward from logits [B, 1] -> [B, 1].
 torch::Tensor LogitsToReward(const torch::Tensor& logits, RewardTransform transform, double clip);

@@ -1,0 +1,192 @@
+// Discriminator D(s, g, a): its config, network, Adam update on eq. 7 / eq. 8 (plus the optional
+// gradient penalty) and checkpoint files.
+#include "cfgail/gail/discriminator.h"
+
+#include <string>
+
+#include "cfgail/core/error.h"
+#include "cfgail/core/files.h"
+#include "cfgail/nn/mlp.h"
+
+namespace cfgail::gail {
+namespace {
+
+const char* const kWhere = "discriminator config";
+
+// `defaults` overwritten by the keys of `j`; a key that `defaults` lacks is an Error naming it
+Json MergeKnownKeys(const Json& defaults, const Json& j, const std::string& where) {
+  if (!j.is_object()) throw Error(std::string(where) + ": expected a JSON object");
+  Json merged = defaults;
+  for (const auto& [key, value] : j.items()) {
+    if (!defaults.contains(key)) {
+      std::string known;
+      for (const auto& [name, unused] : defaults.items())
+        known += (known.empty() ? "" : ", ") + name;
+      throw Error(where + ": unknown key '" + key + "' (expected one of " + known + ")");
+    }
+    merged[key] = value;
+  }
+  return merged;
+}
+
+}  // namespace
+
+void DiscriminatorConfig::Validate() const {
+  const auto fail = [](const std::string& what) { throw Error(std::string(kWhere) + ": " + what); };
+  if (hidden.empty()) fail("hidden must list at least one layer width");
+  for (int width : hidden) {
+    if (width <= 0) fail("hidden widths must be positive, got " + std::to_string(width));
+  }
+  if (!(lr > 0.0)) fail("lr must be > 0, got " + std::to_string(lr));
+  if (batch_size <= 0) fail("batch_size must be > 0, got " + std::to_string(batch_size));
+  if (updates_per_cycle < 0) {
+    fail("updates_per_cycle must be >= 0, got " + std::to_string(updates_per_cycle));
+  }
+  if (!(grad_penalty >= 0.0))
+    fail("grad_penalty must be >= 0, got " + std::to_string(grad_penalty));
+  if (!(reward_clip > 0.0)) fail("reward_clip must be > 0, got " + std::to_string(reward_clip));
+}
+
+Json DiscriminatorConfig::ToJson() const {
+  return Json{{"hidden", hidden},
+              {"lr", lr},
+              {"batch_size", batch_size},
+              {"updates_per_cycle", updates_per_cycle},
+              {"grad_penalty", grad_penalty},
+              {"reward_clip", reward_clip}};
+}
+
+DiscriminatorConfig DiscriminatorConfig::FromJson(const Json& j) {
+  // missing keys keep their defaults
+  const Json m = MergeKnownKeys(DiscriminatorConfig{}.ToJson(), j, kWhere);
+  DiscriminatorConfig c;
+  c.hidden = JsonGet<std::vector<int>>(m, "hidden", kWhere);
+  c.lr = JsonGet<double>(m, "lr", kWhere);
+  c.batch_size = JsonGet<int>(m, "batch_size", kWhere);
+  c.updates_per_cycle = JsonGet<int>(m, "updates_per_cycle", kWhere);
+  c.grad_penalty = JsonGet<double>(m, "grad_penalty", kWhere);
+  c.reward_clip = JsonGet<double>(m, "reward_clip", kWhere);
+  c.Validate();
+  return c;
+}
+
+struct Discriminator::Impl {
+  int in_dim;
+  std::vector<int> hidden;
+  torch::nn::Sequential net;
+  torch::optim::Adam optimiser;
+
+  Impl(int in, const DiscriminatorConfig& config)
+      : in_dim(in),
+        hidden(config.hidden),
+        net(nn::MakeMlp(in, config.hidden, 1, nn::Activation::kRelu)),
+        optimiser(net->parameters(), torch::optim::AdamOptions(config.lr)) {}
+
+  // x [B, in_dim] checked, -> logits [B, 1]
+  torch::Tensor Forward(const torch::Tensor& x) {
+    TORCH_CHECK(x.dim() == 2 && x.size(1) == in_dim, "Discriminator: expected input [B, ", in_dim,
+                "], got ", x.sizes());
+    return net->forward(x);
+  }
+
+  // the architecture a checkpoint must match
+  std::string Signature() const {
+    return Json{{"module", "discriminator"}, {"in_dim", in_dim}, {"hidden", hidden}}.dump();
+  }
+};
+
+Discriminator::Discriminator(int in_dim, const DiscriminatorConfig& config) : config_(config) {
+  config_.Validate();
+  if (in_dim <= 0) throw Error("Discriminator: in_dim must be > 0, got " + std::to_string(in_dim));
+  impl_ = std::make_shared<Impl>(in_dim, config_);
+}
+
+// [B, in_dim] -> [B, 1]
+torch::Tensor Discriminator::Logits(const torch::Tensor& x) { return impl_->Forward(x); }
+
+// [B, in_dim] -> [B, 1]
+torch::Tensor Discriminator::Prob(const torch::Tensor& x) {
+  torch::NoGradGuard no_grad;
+  return torch::sigmoid(impl_->Forward(x));
+}
+
+// [B, in_dim] -> [B, 1]
+torch::Tensor Discriminator::Reward(const torch::Tensor& x, RewardTransform transform) {
+  torch::NoGradGuard no_grad;
+  return LogitsToReward(impl_->Forward(x), transform, config_.reward_clip);
+}
+
+// expert_in [E, in_dim], policy_in [P, in_dim]
+DiscriminatorMetrics Discriminator::Update(const torch::Tensor& expert_in,
+                                           const torch::Tensor& policy_in) {
+  // eq. 7 (eq. 8 when policy_in carries counterfactual rows), plus lambda * penalty
+  const torch::Tensor expert_logits = impl_->Forward(expert_in);
+  const torch::Tensor policy_logits = impl_->Forward(policy_in);
+  const torch::Tensor gail_loss = GailLoss(expert_logits, policy_logits);
+  torch::Tensor loss = gail_loss;
+  DiscriminatorMetrics metrics;
+  if (config_.grad_penalty > 0.0) {
+    const torch::Tensor penalty = GradientPenalty(
+        [this](const torch::Tensor& x) { return impl_->Forward(x); }, expert_in, policy_in);
+    loss = loss + config_.grad_penalty * penalty;
+    metrics.grad_penalty = penalty.item<double>();
+  }
+
+  // one Adam step
+  impl_->optimiser.zero_grad();
+  loss.backward();
+  impl_->optimiser.step();
+
+  // statistics of the batch as seen before the step; loss is the GAIL term alone
+  torch::NoGradGuard no_grad;
+  const torch::Tensor d_expert = torch::sigmoid(expert_logits);
+  const torch::Tensor d_policy = torch::sigmoid(policy_logits);
+  const double correct =
+      (d_expert > 0.5).sum().item<double>() + (d_policy < 0.5).sum().item<double>();
+  metrics.loss = gail_loss.item<double>();
+  metrics.accuracy = correct / static_cast<double>(d_expert.numel() + d_policy.numel());
+  metrics.d_expert = d_expert.mean().item<double>();
+  metrics.d_policy = d_policy.mean().item<double>();
+  return metrics;
+}
+
+void Discriminator::Save(const std::string& path) {
+  // network and optimiser in one archive, written to a temp file and renamed
+  torch::serialize::OutputArchive archive, net_archive, optimiser_archive;
+  archive.write("signature", c10::IValue(impl_->Signature()));
+  impl_->net->save(net_archive);
+  impl_->optimiser.save(optimiser_archive);
+  archive.write("net", net_archive);
+  archive.write("optimiser", optimiser_archive);
+  std::string bytes;
+  archive.save_to([&bytes](const void* data, size_t size) {
+    bytes.append(static_cast<const char*>(data), size);
+    return size;
+  });
+  WriteFileAtomic(path, bytes);
+}
+
+void Discriminator::Load(const std::string& path) {
+  const std::string bytes = ReadFile(path);
+  try {
+    torch::serialize::InputArchive archive, net_archive, optimiser_archive;
+    archive.load_from(bytes.data(), bytes.size());
+    // the architecture must match before any tensor is read
+    c10::IValue signature;
+    archive.read("signature", signature);
+    if (!signature.isString() || signature.toStringRef() != impl_->Signature()) {
+      throw Error(path + ": checkpoint is " +
+                  (signature.isString() ? signature.toStringRef() : "not a discriminator") +
+                  ", expected " + impl_->Signature());
+    }
+    archive.read("net", net_archive);
+    archive.read("optimiser", optimiser_archive);
+    impl_->net->load(net_archive);
+    impl_->optimiser.load(optimiser_archive);
+  } catch (const c10::Error& e) {
+    throw Error(path + ": not a readable discriminator checkpoint (" + e.what_without_backtrace() +
+                ")");
+  }
+}
+
+}  // namespace cfgail::gail

@@ -1,0 +1,83 @@
+// The pure functions of gail: the GAIL loss (eq. 7 / eq. 8), the gradient penalty and the
+// transforms from logits to rewards.
+#include <string>
+
+#include "cfgail/core/error.h"
+#include "cfgail/gail/discriminator.h"
+
+namespace cfgail::gail {
+namespace F = torch::nn::functional;
+
+RewardTransform ParseRewardTransform(const std::string& name) {
+  if (name == "d") return RewardTransform::kProb;
+  if (name == "log-d") return RewardTransform::kLogProb;
+  if (name == "neg-log-1m-d") return RewardTransform::kNegLog1m;
+  throw Error("reward transform '" + name + "': expected one of d, log-d, neg-log-1m-d");
+}
+
+std::string RewardTransformName(RewardTransform t) {
+  switch (t) {
+    case RewardTransform::kProb:
+      return "d";
+    case RewardTransform::kLogProb:
+      return "log-d";
+    case RewardTransform::kNegLog1m:
+      return "neg-log-1m-d";
+  }
+  throw Error("reward transform: unknown enum value " + std::to_string(static_cast<int>(t)));
+}
+
+// eq. 7 / eq. 8: -log D on expert rows, -log(1 - D) on policy rows, with
+// -log sigmoid(l) = softplus(-l) and -log(1 - sigmoid(l)) = softplus(l).
+// expert_logits [E, 1], policy_logits [P, 1] -> scalar
+torch::Tensor GailLoss(const torch::Tensor& expert_logits, const torch::Tensor& policy_logits) {
+  TORCH_CHECK(expert_logits.numel() > 0 && policy_logits.numel() > 0,
+              "GailLoss: empty expert or policy batch");
+  const torch::Tensor expert_term = F::softplus(-expert_logits).mean();
+  const torch::Tensor policy_term = F::softplus(policy_logits).mean();
+  return 0.5 * (expert_term + policy_term);
+}
+
+// expert_in [E, d], policy_in [P, d] -> scalar
+torch::Tensor GradientPenalty(const std::function<torch::Tensor(const torch::Tensor&)>& logits,
+                              const torch::Tensor& expert_in, const torch::Tensor& policy_in) {
+  TORCH_CHECK(
+      expert_in.dim() == 2 && policy_in.dim() == 2 && expert_in.size(1) == policy_in.size(1),
+      "GradientPenalty: expert and policy rows must be [N, d] with the same d");
+  // pair the rows: one to one when the batches match, else max(E, P) pairs drawn at random
+  torch::Tensor expert = expert_in.detach();
+  torch::Tensor policy = policy_in.detach();
+  const int64_t e = expert.size(0), p = policy.size(0);
+  if (e != p) {
+    const int64_t n = std::max(e, p);
+    expert = expert.index_select(0, torch::randint(e, {n}, torch::kLong));
+    policy = policy.index_select(0, torch::randint(p, {n}, torch::kLong));
+  }
+
+  // random interpolates and the gradient of the logits there, kept in the graph
+  const torch::Tensor eps = torch::rand({expert.size(0), 1}, expert.options());
+  const torch::Tensor x_hat = (eps * expert + (1.0 - eps) * policy).requires_grad_(true);
+  const torch::Tensor out = logits(x_hat);
+  const torch::Tensor grad = torch::autograd::grad({out.sum()}, {x_hat}, /*grad_outputs=*/{},
+                                                   /*retain_graph=*/true,
+                                                   /*create_graph=*/true)[0];
+  return (grad.norm(2, /*dim=*/1) - 1.0).pow(2).mean();
+}
+
+// logits [B, 1] -> [B, 1]
+torch::Tensor LogitsToReward(const torch::Tensor& logits, RewardTransform transform, double clip) {
+  switch (transform) {
+    case RewardTransform::kProb:
+      return torch::sigmoid(logits);
+    case RewardTransform::kLogProb:
+      // log sigmoid(l) = -softplus(-l), in [-clip, 0]
+      return (-F::softplus(-logits)).clamp_min(-clip);
+    case RewardTransform::kNegLog1m:
+      // -log(1 - sigmoid(l)) = softplus(l), in [0, clip]
+      return F::softplus(logits).clamp_max(clip);
+  }
+  throw Error("reward transform: unknown enum value " +
+              std::to_string(static_cast<int>(transform)));
+}
+
+}  // namespace cfgail::gail

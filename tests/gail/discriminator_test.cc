@@ -1,0 +1,156 @@
+// Tests of the Discriminator: config validation and JSON, learning to separate two Gaussians,
+// the gradient penalty inside Update, and checkpoint round trips.
+#include "cfgail/gail/discriminator.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "cfgail/core/error.h"
+
+namespace cfgail::gail {
+namespace {
+namespace fs = std::filesystem;
+
+constexpr int kDim = 4;
+
+class DiscriminatorTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    torch::manual_seed(0);
+    torch::set_num_threads(1);
+  }
+
+  // expert rows ~ N(+1.5, I), policy rows ~ N(-1.5, I): [n, kDim] each
+  static torch::Tensor Expert(int n) { return torch::randn({n, kDim}) + 1.5; }
+  static torch::Tensor Policy(int n) { return torch::randn({n, kDim}) - 1.5; }
+
+  static DiscriminatorConfig SmallConfig() {
+    DiscriminatorConfig config;
+    config.hidden = {32, 32};
+    return config;
+  }
+
+  static fs::path TempPath(const std::string& name) {
+    return fs::temp_directory_path() / ("cfgail_gail_test_" + std::to_string(getpid())) / name;
+  }
+};
+
+TEST_F(DiscriminatorTest, ConfigRoundTripsThroughJson) {
+  DiscriminatorConfig config;
+  config.hidden = {64};
+  config.lr = 3e-4;
+  config.grad_penalty = 10.0;
+  const DiscriminatorConfig back = DiscriminatorConfig::FromJson(config.ToJson());
+  EXPECT_EQ(back.ToJson(), config.ToJson());
+  // missing keys keep their defaults
+  EXPECT_EQ(DiscriminatorConfig::FromJson(Json::object()).ToJson(), DiscriminatorConfig{}.ToJson());
+}
+
+TEST_F(DiscriminatorTest, ConfigErrorsNameTheKey) {
+  const auto message = [](const Json& j) {
+    try {
+      DiscriminatorConfig::FromJson(j);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message({{"learning_rate", 0.1}}).find("'learning_rate'"), std::string::npos);
+  EXPECT_NE(message({{"lr", -1.0}}).find("lr"), std::string::npos);
+  EXPECT_NE(message({{"lr", "fast"}}).find("'lr'"), std::string::npos);
+  EXPECT_NE(message({{"hidden", Json::array()}}).find("hidden"), std::string::npos);
+  EXPECT_NE(message({{"grad_penalty", -0.5}}).find("grad_penalty"), std::string::npos);
+  EXPECT_NE(message({{"reward_clip", 0.0}}).find("reward_clip"), std::string::npos);
+  DiscriminatorConfig bad;
+  bad.batch_size = 0;
+  EXPECT_THROW(Discriminator(kDim, bad), Error);
+}
+
+TEST_F(DiscriminatorTest, SeparatesTwoGaussians) {
+  Discriminator d(kDim, SmallConfig());
+  DiscriminatorMetrics metrics;
+  for (int step = 0; step < 300; ++step) metrics = d.Update(Expert(64), Policy(64));
+  EXPECT_GT(metrics.accuracy, 0.95);
+  EXPECT_GT(metrics.d_expert, 0.9);
+  EXPECT_LT(metrics.d_policy, 0.1);
+
+  // held-out rows
+  const torch::Tensor p_expert = d.Prob(Expert(1000));
+  const torch::Tensor p_policy = d.Prob(Policy(1000));
+  const double accuracy =
+      ((p_expert > 0.5).sum().item<double>() + (p_policy < 0.5).sum().item<double>()) / 2000.0;
+  EXPECT_GT(accuracy, 0.95);
+  EXPECT_LT(metrics.loss, 0.1);
+
+  // rewards follow D: expert rows score higher under every transform
+  for (const auto t :
+       {RewardTransform::kProb, RewardTransform::kLogProb, RewardTransform::kNegLog1m}) {
+    EXPECT_GT(d.Reward(Expert(100), t).mean().item<double>(),
+              d.Reward(Policy(100), t).mean().item<double>());
+  }
+}
+
+TEST_F(DiscriminatorTest, GradientPenaltyEntersTheUpdate) {
+  DiscriminatorConfig with_penalty = SmallConfig();
+  with_penalty.grad_penalty = 10.0;
+  const torch::Tensor expert = Expert(32), policy = Policy(48), probe = Expert(16);
+
+  // two discriminators from one seed, one step each on the same batch
+  torch::manual_seed(1);
+  Discriminator plain(kDim, SmallConfig());
+  torch::manual_seed(1);
+  Discriminator penalised(kDim, with_penalty);
+  ASSERT_TRUE(torch::equal(plain.Prob(probe), penalised.Prob(probe)));
+  const DiscriminatorMetrics plain_metrics = plain.Update(expert, policy);
+  const DiscriminatorMetrics metrics = penalised.Update(expert, policy);
+
+  EXPECT_EQ(plain_metrics.grad_penalty, 0.0);
+  EXPECT_GT(metrics.grad_penalty, 0.0);
+  EXPECT_TRUE(std::isfinite(metrics.grad_penalty));
+  EXPECT_NEAR(metrics.loss, plain_metrics.loss, 1e-6);  // loss is the GAIL term alone
+  EXPECT_FALSE(torch::allclose(plain.Prob(probe), penalised.Prob(probe)));
+}
+
+TEST_F(DiscriminatorTest, SaveLoadRoundTrip) {
+  const fs::path path = TempPath("d.pt");
+  Discriminator d(kDim, SmallConfig());
+  for (int step = 0; step < 5; ++step) d.Update(Expert(32), Policy(32));
+  d.Save(path.string());
+
+  Discriminator loaded(kDim, SmallConfig());
+  loaded.Load(path.string());
+  const torch::Tensor probe = torch::randn({20, kDim});
+  EXPECT_TRUE(torch::equal(d.Prob(probe), loaded.Prob(probe)));
+
+  // the optimiser state travels too: the next step is the same
+  const torch::Tensor expert = Expert(32), policy = Policy(32);
+  d.Update(expert, policy);
+  loaded.Update(expert, policy);
+  EXPECT_TRUE(torch::allclose(d.Prob(probe), loaded.Prob(probe)));
+  fs::remove_all(path.parent_path());
+}
+
+TEST_F(DiscriminatorTest, LoadRejectsMismatchesAndMissingFiles) {
+  const fs::path path = TempPath("d.pt");
+  Discriminator(kDim, SmallConfig()).Save(path.string());
+  Discriminator other_dim(kDim + 1, SmallConfig());
+  try {
+    other_dim.Load(path.string());
+    FAIL() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("\"in_dim\":5"), std::string::npos) << e.what();
+  }
+  DiscriminatorConfig wider = SmallConfig();
+  wider.hidden = {64, 32};
+  Discriminator other_width(kDim, wider);
+  EXPECT_THROW(other_width.Load(path.string()), Error);
+  EXPECT_THROW(other_width.Load((path.parent_path() / "missing.pt").string()), Error);
+  fs::remove_all(path.parent_path());
+}
+
+}  // namespace
+}  // namespace cfgail::gail
