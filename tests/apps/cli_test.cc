@@ -1,0 +1,103 @@
+// Smoke runs of every subcommand, and bad input: a clear message naming the input, a non-zero
+// exit, and no partial output.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "cfgail/core/json.h"
+
+namespace cfgail {
+namespace {
+namespace fs = std::filesystem;
+
+struct Result {
+  int exit_code;
+  std::string output;  // stdout and stderr together
+};
+
+Result Run(const std::string& args) {
+  const std::string command = std::string(CFGAIL_BINARY) + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  std::array<char, 4096> buf;
+  while (size_t n = fread(buf.data(), 1, buf.size(), pipe)) output.append(buf.data(), n);
+  const int status = pclose(pipe);
+  return {WEXITSTATUS(status), output};
+}
+
+fs::path Fresh(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("cfgail_cli_test_" + name);
+  fs::remove_all(dir);
+  return dir;
+}
+
+void ExpectFailure(const std::string& args, const std::string& mention) {
+  const Result r = Run(args);
+  EXPECT_NE(r.exit_code, 0) << args;
+  EXPECT_NE(r.output.find(mention), std::string::npos) << args << "\n" << r.output;
+}
+
+TEST(CliTest, HelpListsEverySubcommand) {
+  const Result r = Run("--help");
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* sub : {"demos", "inspect", "train", "eval", "bench"}) {
+    EXPECT_NE(r.output.find(sub), std::string::npos) << sub;
+    EXPECT_EQ(Run(std::string(sub) + " --help").exit_code, 0) << sub;
+  }
+}
+
+TEST(CliTest, DemosThenInspect) {
+  const fs::path out = Fresh("demos");
+  const Result r = Run("demos --env FetchReach --episodes 3 --seed 4 --out " + out.string() + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string json_line = r.output.substr(r.output.rfind('{'));
+  const Json summary = Json::parse(json_line);
+  EXPECT_EQ(summary["episodes"], 3);
+  EXPECT_EQ(summary["steps"], 150);
+  EXPECT_DOUBLE_EQ(summary["success_rate"].get<double>(), 1.0);
+  const Result inspect = Run("inspect " + out.string() + " --json");
+  ASSERT_EQ(inspect.exit_code, 0) << inspect.output;
+  EXPECT_EQ(Json::parse(inspect.output)["env"], "FetchReach");
+  ExpectFailure("inspect " + out.string() + " --env FetchPush", "FetchPush");
+}
+
+TEST(CliTest, BadInputIsAClearError) {
+  ExpectFailure("demos --env FetchJump --episodes 2 --out " + Fresh("x").string(), "FetchJump");
+  EXPECT_FALSE(fs::exists(Fresh("neg")));
+  ExpectFailure("demos --env FetchReach --episodes -2 --out " + Fresh("neg").string(), "episodes");
+  EXPECT_FALSE(fs::exists(Fresh("neg")));
+  ExpectFailure("inspect /nonexistent/cfgail_dataset", "/nonexistent/cfgail_dataset");
+  ExpectFailure("train --method ppo --run " + Fresh("ppo").string(), "ppo");
+  EXPECT_FALSE(fs::exists(Fresh("ppo")));
+  ExpectFailure("train --env FetchReach --epochs 0 --run " + Fresh("zero").string(), "epochs");
+  ExpectFailure("train --set ddpg.gama=0.9 --run " + Fresh("typo").string(), "gama");
+  ExpectFailure("train --resume /nonexistent/cfgail_run", "not a cfgail run");
+  ExpectFailure("eval /nonexistent/cfgail_run", "not a cfgail run");
+  ExpectFailure("eval /tmp --episodes 0", "episodes");
+  ExpectFailure("bench nothing", "nothing");
+}
+
+TEST(CliTest, TrainResumeEval) {
+  const fs::path run = Fresh("run");
+  const std::string small =
+      "--set cycles=2 --set updates_per_cycle=2 --set batch_size=16 --set test_episodes=2 "
+      "--set num_demos=2 --set scm.pretrain_iterations=2 --set reward_samples=8 --quiet";
+  Result r = Run("train --env FetchReach --method cf-goalgail --epochs 2 --stop-after 1 --run " +
+                 run.string() + " " + small);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("epochs done:   1/2"), std::string::npos) << r.output;
+  ExpectFailure("train --env FetchReach --run " + run.string(), "already holds a run");
+  r = Run("train --resume " + run.string() + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("epochs done:   2/2"), std::string::npos) << r.output;
+  r = Run("eval " + run.string() + " --episodes 2 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(Json::parse(r.output.substr(r.output.rfind('{')))["epoch"], 2);
+}
+
+}  // namespace
+}  // namespace cfgail

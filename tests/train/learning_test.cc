@@ -1,0 +1,41 @@
+// End-to-end learning bars on FetchReach: each method must reach >= 0.9 test success within a
+// small budget. The env, expert, buffers, networks and updates are all the real ones.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "cfgail/train/trainer.h"
+
+namespace cfgail::train {
+namespace {
+namespace fs = std::filesystem;
+
+double TrainReach(const std::string& method, int epochs, int cycles) {
+  TrainConfig c;
+  c.env = "FetchReach";
+  c.method = method;
+  c.seed = 1;
+  c.epochs = epochs;
+  c.cycles = cycles;
+  c.test_episodes = 20;
+  c.scm.pretrain_iterations = 300;
+  const fs::path run = fs::temp_directory_path() / ("cfgail_learning_" + method);
+  fs::remove_all(run);
+  auto trainer = Trainer::Create(c, run);
+  trainer->Train(0, true);
+  const double success = trainer->Evaluate(50, 12345);
+  std::printf("%s on FetchReach: last epoch test success %.2f, 50-episode eval %.2f\n",
+              method.c_str(), trainer->LastTestSuccess(), success);
+  return success;
+}
+
+TEST(LearningTest, HerLearnsFetchReach) { EXPECT_GE(TrainReach("her", 3, 10), 0.9); }
+TEST(LearningTest, GoalGailLearnsFetchReachFromTenDemos) {
+  EXPECT_GE(TrainReach("goalgail", 3, 10), 0.9);
+}
+TEST(LearningTest, CfGoalGailLearnsFetchReachFromTenDemos) {
+  EXPECT_GE(TrainReach("cf-goalgail", 3, 10), 0.9);
+}
+
+}  // namespace
+}  // namespace cfgail::train

@@ -1,0 +1,110 @@
+// Training never loses a run: a stopped and resumed run continues exactly where it stopped.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <sstream>
+
+#include "cfgail/core/error.h"
+#include "cfgail/core/files.h"
+#include "cfgail/train/trainer.h"
+
+namespace cfgail::train {
+namespace {
+namespace fs = std::filesystem;
+
+// a small but complete run: every part of the method runs, in seconds
+TrainConfig TinyConfig(const std::string& method) {
+  TrainConfig c;
+  c.env = "FetchReach";
+  c.method = method;
+  c.seed = 7;
+  c.epochs = 3;
+  c.cycles = 2;
+  c.updates_per_cycle = 3;
+  c.batch_size = 32;
+  c.test_episodes = 2;
+  c.num_demos = 2;
+  c.reward_samples = 16;
+  c.buffer_episodes = 100;
+  c.discriminator.updates_per_cycle = 2;
+  c.discriminator.batch_size = 32;
+  c.scm.pretrain_iterations = 5;
+  c.scm.updates_per_cycle = 2;
+  c.scm.batch_size = 32;
+  return c;
+}
+
+fs::path FreshDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("cfgail_resume_test_" + name);
+  fs::remove_all(dir);
+  return dir;
+}
+
+// progress.csv without the wall-clock columns (wall_s, updates/s)
+std::string DeterministicProgress(const fs::path& run) {
+  std::istringstream in(ReadFile(run / "progress.csv"));
+  std::string line, out;
+  std::getline(in, line);
+  std::vector<bool> keep;
+  {
+    std::istringstream header(line);
+    std::string col;
+    while (std::getline(header, col, ',')) keep.push_back(col != "wall_s" && col != "time/updates_per_s");
+  }
+  while (std::getline(in, line)) {
+    std::istringstream cells(line);
+    std::string cell;
+    for (size_t c = 0; std::getline(cells, cell, ','); ++c) {
+      if (keep[c]) out += cell + ",";
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+class ResumeTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ResumeTest, StopAndResumeGivesTheSameRun) {
+  const std::string method = GetParam();
+  const fs::path straight = FreshDir(method + "_straight"), resumed = FreshDir(method + "_resumed");
+  Trainer::Create(TinyConfig(method), straight)->Train(0, true);
+  Trainer::Create(TinyConfig(method), resumed)->Train(2, true);
+  {
+    auto trainer = Trainer::Resume(resumed);
+    EXPECT_EQ(trainer->EpochsDone(), 2);
+    trainer->Train(0, true);
+    EXPECT_EQ(trainer->EpochsDone(), 3);
+  }
+  const std::string a = DeterministicProgress(straight), b = DeterministicProgress(resumed);
+  EXPECT_EQ(std::count(a.begin(), a.end(), '\n'), 3);
+  EXPECT_EQ(a, b);
+  // the same policy: identical evaluation on identical seeds
+  EXPECT_EQ(EvaluateRun(straight, 3, 11)["success_rate"], EvaluateRun(resumed, 3, 11)["success_rate"]);
+  EXPECT_TRUE(fs::exists(straight / "eval.json"));
+  if (method != "her") {
+    EXPECT_TRUE(fs::exists(straight / "demos" / "data" / "main_data.hdf5"));
+    EXPECT_TRUE(fs::exists(straight / "rewards" / "epoch_3.csv"));
+    EXPECT_TRUE(fs::exists(straight / "rewards" / "trajectories_epoch_3.csv"));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Methods, ResumeTest, ::testing::Values("her", "goalgail", "cf-goalgail"),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           std::replace(n.begin(), n.end(), '-', '_');
+                           return n;
+                         });
+
+TEST(RunDirTest, BadRunDirsAreClearErrors) {
+  const fs::path dir = FreshDir("bad");
+  fs::create_directories(dir);
+  EXPECT_THROW(Trainer::Resume(dir), Error);  // not a run
+  Trainer::Create(TinyConfig("her"), dir / "run");
+  EXPECT_THROW(Trainer::Create(TinyConfig("her"), dir / "run"), Error);  // already a run
+  // a corrupt checkpoint is an error, not a crash
+  WriteFileAtomic(dir / "run" / "checkpoint" / "buffer.bin", "garbage");
+  EXPECT_THROW(Trainer::Resume(dir / "run"), Error);
+}
+
+}  // namespace
+}  // namespace cfgail::train
