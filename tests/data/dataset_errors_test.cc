@@ -246,5 +246,17 @@ TEST(DatasetErrorsTest, WriteUnderAFileLeavesNothing) {
   EXPECT_EQ(names, std::vector<std::string>{"file"});
 }
 
+TEST(DatasetErrorsTest, FailureAfterStagingLeavesNothing) {
+  // the HDF5 file and metadata are staged completely, then the rename onto a file fails
+  const fs::path parent = FreshDir("fail_after_staging");
+  WriteFileAtomic(parent / "demos", "a file where the dataset folder should go");
+  ExpectError([&] { WriteDataset(parent / "demos", MakeInfo(25), MakeEpisodes(25)); },
+              {"demos", "cannot write dataset"});
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(parent)) names.push_back(entry.path().filename());
+  EXPECT_EQ(names, std::vector<std::string>{"demos"});
+  EXPECT_EQ(ReadFile(parent / "demos"), "a file where the dataset folder should go");
+}
+
 }  // namespace
 }  // namespace cfgail::data

@@ -34,7 +34,7 @@ class H5Id {
 // Turns off HDF5's printing of its error stack; our errors carry the message instead.
 void SilenceHdf5Errors();
 
-// files and groups; `what` names the object in errors.
+// files and groups; errors name the path, or `where` followed by the group's name
 H5Id CreateHdf5File(const std::string& path);
 H5Id OpenHdf5File(const std::string& path);
 H5Id CreateGroup(hid_t parent, const std::string& name, const std::string& where);
