@@ -24,6 +24,16 @@ class Policy {
 
 // The scripted expert for env.Name(). It may keep a pointer to `env` (the Slide expert plans on a
 // copy of the simulator state), so `env` must outlive it. Throws Error for an env with no expert.
+// Reach, Push and PickAndPlace experts are stateless: Act(obs) == ExpertAction(env.Name(), obs).
+// The Slide expert (FetchSlide, on a FetchEnv) approaches like ExpertAction, then plans its strike
+// once per episode by simulating candidate strikes from snapshots of `env`.
 std::unique_ptr<Policy> MakeExpert(env::GoalEnv& env);
+
+// The stateless scripted expert of task `env_name`: a pure function of one goal observation
+// (state and goal), the script's phase read off the observation. This is the expert's true action
+// for any goal, the target of counterfactual-quality measurements ("what would the expert do in
+// state s for goal g'"). For FetchSlide it is the plain striker (fetch_spec.md 8.5), which needs no
+// simulator. Returns [4] in [-1, 1]; throws Error for an unknown task or a wrong observation size.
+std::vector<double> ExpertAction(const std::string& env_name, const env::GoalObservation& obs);
 
 }  // namespace cfgail::expert

@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "cfgail/core/json.h"
+#include "cfgail/nn/normaliser.h"
+#include "cfgail/rl/replay_buffer.h"
 
 namespace cfgail::rl {
 
@@ -27,6 +29,7 @@ struct DdpgConfig {
   double bc_weight = 0.0;    // weight of the behaviour-cloning term on expert data (0 = off)
 
   void Validate() const;  // throws Error on a bad value
+  double ClipLow() const;  // lower bound of y: clip_target_low, or -1/(1-gamma) when it is 0
   Json ToJson() const;
   static DdpgConfig FromJson(const Json& j);  // missing keys keep defaults; unknown keys are errors
 };
@@ -58,12 +61,21 @@ class Ddpg {
   // Deterministic policy, no gradient: [B, actor_in_dim] -> [B, action_dim] in [-1, 1].
   torch::Tensor Act(const torch::Tensor& actor_in);
   // Fast batch-1 forward of the same weights (no autograd, no allocation per call beyond `out`).
+  // The weights are cached and re-read whenever an in-place change of the actor's parameters
+  // (Update, Load, or one made through Actor() under NoGradGuard) bumps their version.
   void ActOne(const float* actor_in, float* action_out);
 
-  // One critic step (eq. 9) and one actor step (eq. 10); targets are not moved.
+  // One critic step (eq. 9) and one actor step (eq. 10); targets are not moved. As in baselines
+  // both losses see the networks as they were before this update: StepActor then StepCritic.
   DdpgMetrics Update(const DdpgBatch& batch);
+  // The two halves of Update (separately for timing): Adam step of the actor on eq. 10, filling
+  // actor_loss and bc_loss; Adam step of the critic on eq. 9, filling critic_loss and q_mean.
+  void StepActor(const DdpgBatch& batch, DdpgMetrics& metrics);
+  void StepCritic(const DdpgBatch& batch, DdpgMetrics& metrics);
   // Polyak-averages the target networks towards the online ones.
   void UpdateTargets();
+  // The critic's regression target y of eq. 9 for `batch`, no gradient: [B, 1].
+  torch::Tensor TargetQ(const DdpgBatch& batch);
 
   // Differentiable actor output [B, action_dim] (for counterfactual actions, eq. 8).
   torch::Tensor ActorForward(const torch::Tensor& actor_in);
@@ -75,11 +87,21 @@ class Ddpg {
   void Load(const std::string& path);
 
   const DdpgConfig& Config() const { return config_; }
+  // the networks (shared handles): actor ends in tanh, critic takes concat(critic_in, action)
+  torch::nn::Sequential Actor() const;
+  torch::nn::Sequential Critic() const;
+  torch::nn::Sequential ActorTarget() const;
+  torch::nn::Sequential CriticTarget() const;
 
  private:
   struct Impl;
   std::shared_ptr<Impl> impl_;
   DdpgConfig config_;
 };
+
+// The 'her' batch from sampled transitions: actor and critic inputs are both
+// (norm(s), norm(g)) [B, obs_dim + goal_dim], next inputs (norm(s'), norm(g)); no stop_bootstrap.
+DdpgBatch MakeHerBatch(const TransitionBatch& transitions, const nn::Normaliser& obs_norm,
+                       const nn::Normaliser& goal_norm);
 
 }  // namespace cfgail::rl

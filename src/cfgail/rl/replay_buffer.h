@@ -64,6 +64,8 @@ class ReplayBuffer {
   void Load(const std::string& path);
 
  private:
+  void CheckSlot(int slot) const;  // throws Error unless 0 <= slot < NumEpisodes()
+
   int obs_dim_, goal_dim_, action_dim_, horizon_, capacity_;
   int size_ = 0;   // stored episodes
   int next_ = 0;   // slot written next

@@ -14,7 +14,6 @@
 #include "cfgail/data/minari_dataset.h"
 #include "cfgail/env/goal_env.h"
 #include "cfgail/expert/policy.h"
-#include "cfgail/expert/scripted.h"
 #include "cfgail/rl/replay_buffer.h"
 #include "cfgail/train/agent.h"
 #include "cfgail/train/rollout.h"
@@ -65,15 +64,6 @@ torch::Tensor FromHex(const std::string& hex) {
   auto* p = t.data_ptr<uint8_t>();
   for (size_t i = 0; i + 1 < hex.size(); i += 2) p[i / 2] = std::stoi(hex.substr(i, 2), nullptr, 16);
   return t;
-}
-
-// the scripted expert's action for any (state, goal): the truth of counterfactual quality
-std::function<std::vector<double>(const env::GoalObservation&)> StatelessExpert(
-    const std::string& env_name) {
-  if (env_name == "FetchReach") return expert::ReachAction;
-  if (env_name == "FetchPush") return expert::PushAction;
-  if (env_name == "FetchPickAndPlace") return expert::PickAndPlaceAction;
-  return expert::SlideAction;
 }
 
 std::string FormatRate(double rate) {
@@ -244,7 +234,8 @@ struct Trainer::Impl {
     // counterfactual quality against the scripted expert (its Slide rule is the plain striker)
     const int compared_dims = config.env == "FetchPickAndPlace" ? 4 : 3;
     const CounterfactualQuality q = agent->MeasureCounterfactuals(
-        *expert_buffer, config.reward_samples, log_rng, compared_dims, StatelessExpert(config.env));
+        *expert_buffer, config.reward_samples, log_rng, compared_dims,
+        [this](const env::GoalObservation& obs) { return expert::ExpertAction(config.env, obs); });
     if (config.GetMethod() == Method::kCfGoalGail) row["cf/err_cf"] = q.cf;
     row["cf/err_plain"] = q.plain;
     row["cf/err_random"] = q.random;
