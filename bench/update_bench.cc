@@ -1,0 +1,164 @@
+// BenchUpdate: updates/s of one training update per method at batch 256 on one thread, with the
+// time split of its phases, and the batch-1 actor inference time. Rows for further methods are
+// added as functions like BenchHer that time their phases with a PhaseTimer.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "bench.h"
+#include "cfgail/core/rng.h"
+#include "cfgail/nn/mlp.h"
+#include "cfgail/nn/normaliser.h"
+#include "cfgail/rl/ddpg.h"
+#include "cfgail/rl/replay_buffer.h"
+
+namespace cfgail::bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// FetchPush shapes and the baselines schedule: 40 batches of 256, then one target update
+constexpr int kObs = 25, kGoal = 3, kAction = 4, kHorizon = 50, kBatch = 256;
+constexpr int kUpdatesPerTargets = 40;
+
+double Median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+// Times named phases of a repeated unit of work: Time(name, f) runs f and adds its duration to
+// the phase; EndRound(units) closes a repeat. Results are per unit, median over repeats, in ms.
+class PhaseTimer {
+ public:
+  template <typename F>
+  auto Time(const std::string& phase, F&& f) {
+    const auto start = Clock::now();
+    struct Stop {
+      PhaseTimer* timer;
+      const std::string& phase;
+      Clock::time_point start;
+      ~Stop() { timer->round_[phase] += std::chrono::duration<double>(Clock::now() - start).count(); }
+    } stop{this, phase, start};
+    return f();
+  }
+
+  void EndRound(long units) {
+    double total = 0.0;
+    for (const auto& [phase, seconds] : round_) {
+      rounds_[phase].push_back(1e3 * seconds / units);
+      total += seconds;
+    }
+    totals_.push_back(1e3 * total / units);
+    round_.clear();
+  }
+
+  Json SplitMs() const {
+    Json split = Json::object();
+    for (const auto& [phase, values] : rounds_) split[phase] = Median(values);
+    return split;
+  }
+  double TotalMs() const { return Median(totals_); }
+
+ private:
+  std::map<std::string, double> round_;
+  std::map<std::string, std::vector<double>> rounds_;
+  std::vector<double> totals_;
+};
+
+// median time of one call of `f` in microseconds: `repeats` rounds of `calls` calls
+double MedianCallUs(const std::function<void()>& f, int repeats, int calls) {
+  std::vector<double> us;
+  for (int r = 0; r < repeats; ++r) {
+    const auto start = Clock::now();
+    for (int i = 0; i < calls; ++i) f();
+    us.push_back(1e6 * std::chrono::duration<double>(Clock::now() - start).count() / calls);
+  }
+  return Median(us);
+}
+
+// Fetch's sparse reward: 0 within 5 cm of the goal, else -1
+void FetchReward(const float* next_achieved, const float* goal, int n, float* reward) {
+  for (int i = 0; i < n; ++i) {
+    double sq = 0.0;
+    for (int d = 0; d < kGoal; ++d) {
+      const double diff = next_achieved[i * kGoal + d] - goal[i * kGoal + d];
+      sq += diff * diff;
+    }
+    reward[i] = std::sqrt(sq) < 0.05 ? 0.0f : -1.0f;
+  }
+}
+
+// a buffer of `episodes` random episodes of FetchPush shapes, and normalisers fitted to it
+struct RandomData {
+  explicit RandomData(int episodes) : buffer(kObs, kGoal, kAction, kHorizon, episodes, 1) {
+    Rng rng(7);
+    std::vector<float> obs((kHorizon + 1) * kObs), ag((kHorizon + 1) * kGoal);
+    std::vector<float> goals(kHorizon * kGoal), actions(kHorizon * kAction);
+    for (int e = 0; e < episodes; ++e) {
+      for (auto* v : {&obs, &ag, &goals, &actions}) {
+        for (float& x : *v) x = static_cast<float>(rng.Uniform(-1, 1));
+      }
+      buffer.StoreEpisode(obs.data(), ag.data(), goals.data(), actions.data());
+      obs_norm.Update(obs.data(), kHorizon + 1);
+      goal_norm.Update(goals.data(), kHorizon);
+    }
+  }
+  rl::ReplayBuffer buffer;
+  nn::Normaliser obs_norm{kObs}, goal_norm{kGoal};
+};
+
+// the 'her' row: sample + HER relabel, normalise into tensors, actor and critic steps, targets
+Json BenchHer(const BenchOptions& options, RandomData& data, rl::Ddpg& agent) {
+  PhaseTimer timer;
+  const double round_seconds = options.seconds / std::max(1, options.repeats);
+  for (int r = 0; r < options.repeats; ++r) {
+    long updates = 0;
+    const auto start = Clock::now();
+    while (updates == 0 ||
+           std::chrono::duration<double>(Clock::now() - start).count() < round_seconds) {
+      for (int u = 0; u < kUpdatesPerTargets; ++u, ++updates) {
+        const auto transitions =
+            timer.Time("sampling", [&] { return data.buffer.Sample(kBatch, 0.8, FetchReward); });
+        const auto batch = timer.Time("batch_tensors", [&] {
+          return rl::MakeHerBatch(transitions, data.obs_norm, data.goal_norm);
+        });
+        rl::DdpgMetrics metrics;
+        timer.Time("actor", [&] { agent.StepActor(batch, metrics); });
+        timer.Time("critic", [&] { agent.StepCritic(batch, metrics); });
+      }
+      timer.Time("targets", [&] { agent.UpdateTargets(); });
+    }
+    timer.EndRound(updates);
+  }
+  return Json{{"updates_per_s", 1e3 / timer.TotalMs()},
+              {"split_ms", timer.SplitMs()},
+              {"batch", kBatch},
+              {"targets_every", kUpdatesPerTargets}};
+}
+
+}  // namespace
+
+Json BenchUpdate(const BenchOptions& options) {
+  // one thread, fixed seed, the baselines networks (3 x 256) on FetchPush shapes
+  nn::SetNumThreads(1);
+  torch::manual_seed(0);
+  RandomData data(1000);
+  rl::Ddpg agent(kObs + kGoal, kObs + kGoal, kAction, rl::DdpgConfig{});
+  Json methods = Json::object();
+  methods["her"] = BenchHer(options, data, agent);
+  // batch-1 actor inference: the cached-weight ActOne and LibTorch's own forward
+  std::vector<float> in(kObs + kGoal, 0.1f), out(kAction);
+  const double act_one_us =
+      MedianCallUs([&] { agent.ActOne(in.data(), out.data()); }, options.repeats, 2000);
+  const auto input = torch::full({1, kObs + kGoal}, 0.1f);
+  torch::InferenceMode inference;
+  const double act_torch_us = MedianCallUs([&] { agent.Act(input); }, options.repeats, 2000);
+  return Json{{"methods", methods}, {"act_one_us", act_one_us}, {"act_torch_us", act_torch_us}};
+}
+
+}  // namespace cfgail::bench

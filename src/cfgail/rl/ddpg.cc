@@ -1,0 +1,332 @@
+#include "cfgail/rl/ddpg.h"
+
+#include <ATen/CPUGeneratorImpl.h>
+
+#include <filesystem>
+#include <set>
+
+#include "cfgail/core/error.h"
+#include "cfgail/core/files.h"
+#include "cfgail/nn/mlp.h"
+
+namespace cfgail::rl {
+namespace {
+
+// bad `key` of the ddpg config
+[[noreturn]] void Bad(const std::string& key, const std::string& expected) {
+  throw Error("ddpg config: key '" + key + "' " + expected);
+}
+
+}  // namespace
+
+void DdpgConfig::Validate() const {
+  if (hidden.empty()) Bad("hidden", "must list at least one width");
+  for (int width : hidden) {
+    if (width <= 0) Bad("hidden", "widths must be positive, got " + std::to_string(width));
+  }
+  if (!(actor_lr > 0.0)) Bad("actor_lr", "must be > 0, got " + std::to_string(actor_lr));
+  if (!(critic_lr > 0.0)) Bad("critic_lr", "must be > 0, got " + std::to_string(critic_lr));
+  if (!(polyak >= 0.0 && polyak <= 1.0)) {
+    Bad("polyak", "must be in [0, 1], got " + std::to_string(polyak));
+  }
+  if (!(gamma > 0.0 && gamma < 1.0)) Bad("gamma", "must be in (0, 1), got " + std::to_string(gamma));
+  if (!(action_l2 >= 0.0)) Bad("action_l2", "must be >= 0, got " + std::to_string(action_l2));
+  if (!(bc_weight >= 0.0)) Bad("bc_weight", "must be >= 0, got " + std::to_string(bc_weight));
+  if (clip_target && ClipLow() > clip_target_high) {
+    Bad("clip_target_low", "must be <= clip_target_high, got " + std::to_string(ClipLow()));
+  }
+}
+
+double DdpgConfig::ClipLow() const {
+  return clip_target_low != 0.0 ? clip_target_low : -1.0 / (1.0 - gamma);
+}
+
+Json DdpgConfig::ToJson() const {
+  return Json{{"hidden", hidden},
+              {"actor_lr", actor_lr},
+              {"critic_lr", critic_lr},
+              {"polyak", polyak},
+              {"gamma", gamma},
+              {"action_l2", action_l2},
+              {"clip_target", clip_target},
+              {"clip_target_low", clip_target_low},
+              {"clip_target_high", clip_target_high},
+              {"bc_weight", bc_weight}};
+}
+
+DdpgConfig DdpgConfig::FromJson(const Json& j) {
+  if (!j.is_object()) throw Error("ddpg config: expected a JSON object");
+  DdpgConfig c;
+  const std::set<std::string> known = {"hidden",      "actor_lr",        "critic_lr",
+                                       "polyak",      "gamma",           "action_l2",
+                                       "clip_target", "clip_target_low", "clip_target_high",
+                                       "bc_weight"};
+  for (const auto& item : j.items()) {
+    if (!known.count(item.key())) throw Error("ddpg config: unknown key '" + item.key() + "'");
+  }
+  // missing keys keep their defaults
+  const std::string where = "ddpg config";
+  if (j.contains("hidden")) c.hidden = JsonGet<std::vector<int>>(j, "hidden", where);
+  if (j.contains("actor_lr")) c.actor_lr = JsonGet<double>(j, "actor_lr", where);
+  if (j.contains("critic_lr")) c.critic_lr = JsonGet<double>(j, "critic_lr", where);
+  if (j.contains("polyak")) c.polyak = JsonGet<double>(j, "polyak", where);
+  if (j.contains("gamma")) c.gamma = JsonGet<double>(j, "gamma", where);
+  if (j.contains("action_l2")) c.action_l2 = JsonGet<double>(j, "action_l2", where);
+  if (j.contains("clip_target")) c.clip_target = JsonGet<bool>(j, "clip_target", where);
+  if (j.contains("clip_target_low")) c.clip_target_low = JsonGet<double>(j, "clip_target_low", where);
+  if (j.contains("clip_target_high")) {
+    c.clip_target_high = JsonGet<double>(j, "clip_target_high", where);
+  }
+  if (j.contains("bc_weight")) c.bc_weight = JsonGet<double>(j, "bc_weight", where);
+  c.Validate();
+  return c;
+}
+
+// networks, their targets, optimisers and the ActOne weight cache
+struct Ddpg::Impl {
+  Impl(int actor_in, int critic_in, int action, const DdpgConfig& config)
+      : actor_in_dim(actor_in),
+        critic_in_dim(critic_in),
+        action_dim(action),
+        actor(nn::MakeMlp(actor_in, config.hidden, action)),
+        critic(nn::MakeMlp(critic_in + action, config.hidden, 1)),
+        actor_target(nn::MakeMlp(actor_in, config.hidden, action)),
+        critic_target(nn::MakeMlp(critic_in + action, config.hidden, 1)),
+        actor_opt(actor->parameters(), torch::optim::AdamOptions(config.actor_lr)),
+        critic_opt(critic->parameters(), torch::optim::AdamOptions(config.critic_lr)) {
+    actor->push_back(torch::nn::Tanh());
+    actor_target->push_back(torch::nn::Tanh());
+    nn::CopyParameters(*actor, *actor_target);
+    nn::CopyParameters(*critic, *critic_target);
+    for (auto& p : actor_target->parameters()) p.set_requires_grad(false);
+    for (auto& p : critic_target->parameters()) p.set_requires_grad(false);
+  }
+
+  // Q(critic_in, a) of `net`: [B, critic_in_dim], [B, action_dim] -> [B, 1]
+  static torch::Tensor QOf(torch::nn::Sequential& net, const torch::Tensor& critic_in,
+                           const torch::Tensor& actions) {
+    return net->forward(torch::cat({critic_in, actions}, 1));
+  }
+
+  int actor_in_dim, critic_in_dim, action_dim;
+  torch::nn::Sequential actor, critic, actor_target, critic_target;
+  torch::optim::Adam actor_opt, critic_opt;
+  nn::FastMlp act_one;
+  int64_t act_one_version = -1;  // sum of the actor parameters' versions when act_one was read
+};
+
+Ddpg::Ddpg(int actor_in_dim, int critic_in_dim, int action_dim, const DdpgConfig& config)
+    : config_(config) {
+  config.Validate();
+  if (actor_in_dim <= 0 || critic_in_dim <= 0 || action_dim <= 0) {
+    throw Error("Ddpg: input and action dimensions must be positive");
+  }
+  impl_ = std::make_shared<Impl>(actor_in_dim, critic_in_dim, action_dim, config);
+}
+
+torch::Tensor Ddpg::Act(const torch::Tensor& actor_in) {
+  torch::NoGradGuard no_grad;
+  return impl_->actor->forward(actor_in);
+}
+
+void Ddpg::ActOne(const float* actor_in, float* action_out) {
+  // re-read the weights when any in-place change has bumped a parameter's version
+  int64_t version = 0;
+  for (const auto& p : impl_->actor->parameters()) version += p._version();
+  if (version != impl_->act_one_version) {
+    impl_->act_one.Refresh(impl_->actor);
+    impl_->act_one_version = version;
+  }
+  impl_->act_one.Forward(actor_in, action_out);
+}
+
+torch::Tensor Ddpg::ActorForward(const torch::Tensor& actor_in) {
+  return impl_->actor->forward(actor_in);
+}
+
+torch::Tensor Ddpg::Q(const torch::Tensor& critic_in, const torch::Tensor& actions) {
+  torch::NoGradGuard no_grad;
+  return Impl::QOf(impl_->critic, critic_in, actions);
+}
+
+torch::Tensor Ddpg::TargetQ(const DdpgBatch& batch) {
+  // y = r + gamma (1 - stop) Q'(s', pi'(s')), clipped (eq. 9): [B, 1]
+  Impl& m = *impl_;
+  torch::NoGradGuard no_grad;
+  const auto next_q = Impl::QOf(m.critic_target, batch.next_critic_in,
+                                m.actor_target->forward(batch.next_actor_in));
+  auto bootstrap = batch.stop_bootstrap.defined()
+                       ? (1.0 - batch.stop_bootstrap) * (config_.gamma * next_q)
+                       : config_.gamma * next_q;
+  auto target = batch.rewards + bootstrap;
+  if (config_.clip_target) target = target.clamp(config_.ClipLow(), config_.clip_target_high);
+  return target;
+}
+
+DdpgMetrics Ddpg::Update(const DdpgBatch& batch) {
+  DdpgMetrics metrics;
+  StepActor(batch, metrics);
+  StepCritic(batch, metrics);
+  return metrics;
+}
+
+void Ddpg::StepActor(const DdpgBatch& batch, DdpgMetrics& metrics) {
+  // actor loss -Q(s, pi(s)) + action_l2 mean(pi^2) [+ bc_weight MSE(pi(s_E), a_E)] (eq. 10),
+  // differentiated for the actor's parameters only (the critic's weight gradients are skipped)
+  Impl& m = *impl_;
+  const auto pi = m.actor->forward(batch.actor_in);
+  auto actor_loss = -Impl::QOf(m.critic, batch.critic_in, pi).mean() +
+                    config_.action_l2 * pi.pow(2).mean();
+  if (config_.bc_weight > 0.0 && batch.bc_actor_in.defined() && batch.bc_actions.defined()) {
+    const auto bc = torch::mse_loss(m.actor->forward(batch.bc_actor_in), batch.bc_actions);
+    actor_loss = actor_loss + config_.bc_weight * bc;
+    metrics.bc_loss = bc.item<double>();
+  }
+  auto params = m.actor->parameters();
+  auto grads = torch::autograd::grad({actor_loss}, params);
+  for (size_t i = 0; i < params.size(); ++i) params[i].mutable_grad() = grads[i];
+  m.actor_opt.step();
+  metrics.actor_loss = actor_loss.item<double>();
+}
+
+void Ddpg::StepCritic(const DdpgBatch& batch, DdpgMetrics& metrics) {
+  // critic loss MSE(Q(s, a), y) (eq. 9)
+  Impl& m = *impl_;
+  const auto target = TargetQ(batch);
+  const auto q = Impl::QOf(m.critic, batch.critic_in, batch.actions);
+  const auto critic_loss = torch::mse_loss(q, target);
+  m.critic_opt.zero_grad();
+  critic_loss.backward();
+  m.critic_opt.step();
+  metrics.critic_loss = critic_loss.item<double>();
+  metrics.q_mean = q.mean().item<double>();
+}
+
+void Ddpg::UpdateTargets() {
+  nn::PolyakUpdate(*impl_->actor, *impl_->actor_target, config_.polyak);
+  nn::PolyakUpdate(*impl_->critic, *impl_->critic_target, config_.polyak);
+}
+
+torch::nn::Sequential Ddpg::Actor() const { return impl_->actor; }
+torch::nn::Sequential Ddpg::Critic() const { return impl_->critic; }
+torch::nn::Sequential Ddpg::ActorTarget() const { return impl_->actor_target; }
+torch::nn::Sequential Ddpg::CriticTarget() const { return impl_->critic_target; }
+
+void Ddpg::Save(const std::string& path) {
+  // every network and optimiser under its own key, then a rename over `path`
+  Impl& m = *impl_;
+  torch::serialize::OutputArchive archive;
+  archive.write("dims", torch::tensor({m.actor_in_dim, m.critic_in_dim, m.action_dim}));
+  const std::pair<const char*, torch::nn::Sequential*> nets[] = {
+      {"actor", &m.actor},
+      {"critic", &m.critic},
+      {"actor_target", &m.actor_target},
+      {"critic_target", &m.critic_target}};
+  for (const auto& [name, net] : nets) {
+    torch::serialize::OutputArchive sub;
+    (*net)->save(sub);
+    archive.write(name, sub);
+  }
+  torch::serialize::OutputArchive actor_opt, critic_opt;
+  m.actor_opt.save(actor_opt);
+  m.critic_opt.save(critic_opt);
+  archive.write("actor_opt", actor_opt);
+  archive.write("critic_opt", critic_opt);
+  const std::filesystem::path target(path);
+  if (!target.parent_path().empty()) std::filesystem::create_directories(target.parent_path());
+  const auto temp = TempSibling(target);
+  try {
+    archive.save_to(temp.string());
+  } catch (const c10::Error& e) {
+    throw Error(path + ": cannot write ddpg checkpoint (" + e.what_without_backtrace() + ")");
+  }
+  std::filesystem::rename(temp, target);
+}
+
+void Ddpg::Load(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw Error(path + ": ddpg checkpoint missing");
+  // load into fresh networks, check every shape, then swap them in
+  // (built with the global torch generator saved and restored, so loading draws no numbers)
+  std::shared_ptr<Impl> fresh;
+  {
+    auto generator = at::detail::getDefaultCPUGenerator();
+    const auto state = generator.get_state();
+    fresh = std::make_shared<Impl>(impl_->actor_in_dim, impl_->critic_in_dim, impl_->action_dim,
+                                   config_);
+    generator.set_state(state);
+  }
+  try {
+    torch::serialize::InputArchive archive;
+    archive.load_from(path);
+    torch::Tensor dims;
+    archive.read("dims", dims);
+    const auto expected = torch::tensor({fresh->actor_in_dim, fresh->critic_in_dim,
+                                         fresh->action_dim});
+    if (!dims.sizes().equals(expected.sizes()) || !dims.equal(expected)) {
+      throw Error(path + ": ddpg checkpoint dims (actor_in, critic_in, action) differ from " +
+                  "this agent's");
+    }
+    const std::pair<const char*, torch::nn::Sequential*> nets[] = {
+        {"actor", &fresh->actor},
+        {"critic", &fresh->critic},
+        {"actor_target", &fresh->actor_target},
+        {"critic_target", &fresh->critic_target}};
+    for (const auto& [name, net] : nets) {
+      // the archive replaces tensors whatever their shape, so compare before and after
+      std::vector<std::vector<int64_t>> shapes;
+      for (const auto& p : (*net)->parameters()) shapes.push_back(p.sizes().vec());
+      torch::serialize::InputArchive sub;
+      archive.read(name, sub);
+      (*net)->load(sub);
+      const auto params = (*net)->parameters();
+      for (size_t i = 0; i < params.size(); ++i) {
+        if (params[i].sizes().vec() != shapes[i]) {
+          throw Error(path + ": " + name + " parameter " + std::to_string(i) + " has shape " +
+                      c10::str(params[i].sizes()) + ", expected " + c10::str(shapes[i]));
+        }
+      }
+    }
+    torch::serialize::InputArchive actor_opt, critic_opt;
+    archive.read("actor_opt", actor_opt);
+    archive.read("critic_opt", critic_opt);
+    fresh->actor_opt.load(actor_opt);
+    fresh->critic_opt.load(critic_opt);
+  } catch (const c10::Error& e) {
+    throw Error(path + ": cannot read ddpg checkpoint (" + e.what_without_backtrace() + ")");
+  }
+  impl_ = fresh;
+}
+
+DdpgBatch MakeHerBatch(const TransitionBatch& transitions, const nn::Normaliser& obs_norm,
+                       const nn::Normaliser& goal_norm) {
+  const int n = transitions.size;
+  const int obs_dim = obs_norm.Dim(), goal_dim = goal_norm.Dim();
+  const int in_dim = obs_dim + goal_dim;
+  TORCH_CHECK(transitions.obs.size() == static_cast<size_t>(n) * obs_dim &&
+                  transitions.goals.size() == static_cast<size_t>(n) * goal_dim,
+              "MakeHerBatch: normaliser dimensions do not match the transitions");
+  // normalised (s, g) and (s', g) rows written straight into the tensors
+  auto in = torch::empty({n, in_dim});
+  auto next_in = torch::empty({n, in_dim});
+  float* in_p = in.data_ptr<float>();
+  float* next_p = next_in.data_ptr<float>();
+  for (int i = 0; i < n; ++i) {
+    const long row = static_cast<long>(i) * in_dim;
+    obs_norm.Normalise(&transitions.obs[i * obs_dim], 1, in_p + row);
+    obs_norm.Normalise(&transitions.next_obs[i * obs_dim], 1, next_p + row);
+    goal_norm.Normalise(&transitions.goals[i * goal_dim], 1, in_p + row + obs_dim);
+    std::copy(in_p + row + obs_dim, in_p + row + in_dim, next_p + row + obs_dim);
+  }
+  DdpgBatch batch;
+  batch.actor_in = in;
+  batch.critic_in = in;
+  batch.next_actor_in = next_in;
+  batch.next_critic_in = next_in;
+  batch.actions = torch::from_blob(const_cast<float*>(transitions.actions.data()),
+                                   {n, static_cast<long>(transitions.actions.size() / n)})
+                      .clone();
+  batch.rewards = torch::from_blob(const_cast<float*>(transitions.rewards.data()), {n, 1}).clone();
+  return batch;
+}
+
+}  // namespace cfgail::rl
