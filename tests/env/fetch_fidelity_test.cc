@@ -2,6 +2,7 @@
 // settled setup state, gripper motion, finger servos, object behaviour and trivial-policy success.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "cfgail/env/fetch_env.h"
@@ -181,6 +182,39 @@ TEST_F(FetchFidelityTest, PuckSlides) {
   const double travel = env.Observe().observation[kObsObjectPos] - start.observation[kObsObjectPos];
   EXPECT_GT(travel, 0.4);
   EXPECT_LT(travel, 0.8);
+}
+
+// the gripper, lowered behind the puck, strikes it along +x and the puck slides away
+TEST_F(FetchFidelityTest, PuckSlidesWhenStruck) {
+  FetchEnv env(FetchTaskByName("FetchSlide"));
+  GoalObservation obs = env.Reset(0);
+  const double start_x = obs.observation[kObsObjectPos];
+  const double gain = 10.0;
+  // target: 6 cm behind the puck (-x), first 6 cm above it, then down at table height
+  auto track = [&](double height, int steps) {
+    for (int t = 0; t < steps; ++t) {
+      const std::vector<double>& o = obs.observation;
+      const double target[3] = {o[kObsObjectPos] - 0.06, o[kObsObjectPos + 1],
+                                o[kObsObjectPos + 2] + height};
+      std::vector<double> action(4, 0.0);
+      for (int k = 0; k < 3; ++k) action[k] = gain * (target[k] - o[kObsGripPos + k]);
+      obs = env.Step(action).obs;
+    }
+  };
+  track(0.06, 15);
+  track(0.0, 6);
+  ASSERT_LT(obs.observation[kObsGripPos + 2] - obs.observation[kObsObjectPos + 2], 0.01);
+  // strike, then pull back and watch
+  for (int t = 0; t < 3; ++t) obs = env.Step({1, 0, 0, 0}).obs;
+  double peak_speed = 0.0;
+  for (int t = 0; t < 8; ++t) {
+    obs = env.Step({t == 0 ? -0.3 : 0.0, 0, 0, 0}).obs;
+    const double v = (obs.observation[kObsObjectVelp] + obs.observation[kObsGripVelp]) / 0.04;
+    peak_speed = std::max(peak_speed, v);
+  }
+  EXPECT_GT(peak_speed, 0.5);
+  EXPECT_GT(obs.observation[kObsObjectPos] - start_x, 0.15);
+  EXPECT_NEAR(obs.observation[kObsObjectPos + 2], 0.414, 5e-3);  // still on the table
 }
 
 // fetch_spec.md 6: zero-action and uniform-random success at the final step stay rare

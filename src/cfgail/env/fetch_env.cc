@@ -15,7 +15,7 @@ static_assert(mjNEQDATA == 11, "the weld eq_data layout below is MuJoCo 2.2.2's"
 constexpr int kWeldRelQuatW = 6;
 constexpr int kWeldTorqueScale = 10;
 
-// GR rotations.mat2euler of a row-major 3x3 matrix, output (x, y, z)
+// GR rotations.mat2euler of a row-major 3x3 matrix (m[3 * row + col]), output (x, y, z)
 std::array<double, 3> Mat2Euler(const mjtNum* m) {
   const double cy = std::sqrt(m[8] * m[8] + m[5] * m[5]);
   if (cy > 4.0 * DBL_EPSILON) {
@@ -102,7 +102,8 @@ void FetchEnv::Setup() {
   d->mocap_pos[3 * mocap_ + 2] += task_.gripper_extra_height;
   std::copy(kGripperDownQuat.begin(), kGripperDownQuat.end(), d->mocap_quat + 4 * mocap_);
   // settle, then record the state that every reset restores (read stale, without forward)
-  Simulate(kSettleEnvSteps * task_.n_substeps, "setup");
+  Simulate(kSettleEnvSteps * task_.n_substeps);
+  CheckWarnings(d, task_.name + " setup");
   std::copy(d->site_xpos + 3 * grip_site_, d->site_xpos + 3 * grip_site_ + 3,
             initial_gripper_xpos_.begin());
   if (task_.has_object) height_offset_ = d->site_xpos[3 * object_site_ + 2];
@@ -111,9 +112,8 @@ void FetchEnv::Setup() {
   initial_qvel_.assign(d->qvel, d->qvel + m->nv);
 }
 
-void FetchEnv::Simulate(int n_steps, const char* phase) {
+void FetchEnv::Simulate(int n_steps) {
   for (int i = 0; i < n_steps; ++i) mj_step(model_.get(), data_.get());
-  CheckWarnings(data_.get(), task_.name + " " + phase);
 }
 
 GoalObservation FetchEnv::Reset(uint64_t seed) {
@@ -188,13 +188,14 @@ StepResult FetchEnv::Step(const std::vector<double>& action) {
     }
   }
   SetMocapFromAction(a);
-  Simulate(task_.n_substeps, "step");
+  Simulate(task_.n_substeps);
   // blocked gripper: close the fingers, keep their velocity, and refresh the kinematics
   if (task_.block_gripper) {
     d->qpos[r_finger_qpos_] = 0.0;
     d->qpos[l_finger_qpos_] = 0.0;
     mj_forward(m, d);
   }
+  CheckWarnings(d, task_.name + " step");
   ++step_;
   // observe, reward, success
   StepResult result;

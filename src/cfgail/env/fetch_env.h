@@ -106,7 +106,7 @@ class FetchEnv : public GoalEnv {
  private:
   void ResolveIds();
   void Setup();
-  void Simulate(int n_steps, const char* phase);
+  void Simulate(int n_steps);
   void PlaceObject();
   std::vector<double> SampleGoal();
   void SetMocapFromAction(const std::array<double, 4>& action);
