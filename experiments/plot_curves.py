@@ -1,0 +1,74 @@
+#!/usr/bin/python3
+"""Learning curves from cfgail run directories: test success rate against env steps, the mean
+over the runs of each group as a line and their standard deviation as a band.
+
+    plot_curves.py --out curve.png [--title T] [--column test/success_rate] LABEL=RUN[,RUN...] ...
+
+Each LABEL=RUN,RUN names one group (e.g. goalgail=runs/a,runs/b). Also writes the plotted means
+and stds to <out>.csv. Running it twice gives the same files.
+"""
+import argparse
+import csv
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def read_progress(run_dir):
+    """The rows of <run_dir>/progress.csv as a list of dicts (empty cells dropped)."""
+    path = f"{run_dir}/progress.csv"
+    try:
+        with open(path, newline="") as f:
+            return [{k: float(v) for k, v in row.items() if v != ""} for row in csv.DictReader(f)]
+    except OSError as e:
+        sys.exit(f"plot_curves: {path}: {e.strerror}")
+
+
+def group_curve(runs, column):
+    """env steps [E] and the mean and std [E] of `column` over runs, cut to the shortest run."""
+    tables = [read_progress(r) for r in runs]
+    epochs = min(len(t) for t in tables)
+    if epochs == 0:
+        sys.exit(f"plot_curves: no finished epoch in {', '.join(runs)}")
+    values = np.array([[row[column] for row in t[:epochs]] for t in tables])
+    steps = np.array([row["env_steps"] for row in tables[0][:epochs]])
+    return steps, values.mean(axis=0), values.std(axis=0)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", required=True, help="PNG file to write")
+    parser.add_argument("--title", default="", help="figure title")
+    parser.add_argument("--column", default="test/success_rate", help="progress.csv column")
+    parser.add_argument("groups", nargs="+", help="LABEL=RUN[,RUN...]")
+    args = parser.parse_args()
+
+    fig, ax = plt.subplots(figsize=(6, 4))
+    rows = []
+    for group in args.groups:
+        label, _, runs = group.partition("=")
+        if not runs:
+            sys.exit(f"plot_curves: '{group}': expected LABEL=RUN[,RUN...]")
+        steps, mean, std = group_curve(runs.split(","), args.column)
+        ax.plot(steps, mean, label=f"{label} (n={len(runs.split(','))})")
+        ax.fill_between(steps, mean - std, mean + std, alpha=0.25)
+        rows += [(label, int(s), m, d) for s, m, d in zip(steps, mean, std)]
+    ax.set_xlabel("env steps")
+    ax.set_ylabel(args.column)
+    ax.set_title(args.title)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="best")
+    fig.tight_layout()
+    fig.savefig(args.out, dpi=120, metadata={"Software": None})
+    with open(args.out.rsplit(".", 1)[0] + ".csv", "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(["group", "env_steps", "mean", "std"])
+        writer.writerows(rows)
+
+
+if __name__ == "__main__":
+    main()
