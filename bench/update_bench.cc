@@ -42,7 +42,9 @@ class PhaseTimer {
       PhaseTimer* timer;
       const std::string& phase;
       Clock::time_point start;
-      ~Stop() { timer->round_[phase] += std::chrono::duration<double>(Clock::now() - start).count(); }
+      ~Stop() {
+        timer->round_[phase] += std::chrono::duration<double>(Clock::now() - start).count();
+      }
     } stop{this, phase, start};
     return f();
   }

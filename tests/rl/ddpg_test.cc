@@ -215,11 +215,14 @@ TEST(DdpgConfigTest, JsonRoundTripAndUnknownKeys) {
   const DdpgConfig d = DdpgConfig::FromJson(c.ToJson());
   EXPECT_EQ(d.ToJson(), c.ToJson());
   EXPECT_EQ(DdpgConfig::FromJson(Json::object()).ToJson(), DdpgConfig().ToJson());
-  EXPECT_NE(ErrorOf([] { DdpgConfig::FromJson({{"gama", 0.9}}); }).find("gama"),
+  EXPECT_NE(ErrorOf([] { DdpgConfig::FromJson({{"gama", 0.9}}); }).find("gama"), std::string::npos);
+  EXPECT_NE(ErrorOf([] {
+              DdpgConfig::FromJson({{"gamma", "high"}});
+            }).find("gamma"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([] { DdpgConfig::FromJson({{"gamma", "high"}}); }).find("gamma"),
-            std::string::npos);
-  EXPECT_NE(ErrorOf([] { DdpgConfig::FromJson({{"gamma", 2.0}}); }).find("gamma"),
+  EXPECT_NE(ErrorOf([] {
+              DdpgConfig::FromJson({{"gamma", 2.0}});
+            }).find("gamma"),
             std::string::npos);
 }
 

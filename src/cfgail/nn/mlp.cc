@@ -27,34 +27,28 @@ void LinearPortable(const float* x, int in, const float* weight_t, const float* 
 }
 
 #if defined(__x86_64__)
-// the same with AVX2+FMA, 32 outputs held in four registers across the whole input
+// y[o, o + 8 * kBlocks) with AVX2+FMA: kBlocks independent accumulators across the whole input
+// (eight hide the FMA latency at two FMAs per cycle)
+template <int kBlocks>
+__attribute__((target("avx2,fma"))) inline void BlockAvx2(const float* x, int in,
+                                                          const float* weight_t, const float* bias,
+                                                          int out_padded, int o, float* y) {
+  __m256 acc[kBlocks];
+  for (int k = 0; k < kBlocks; ++k) acc[k] = _mm256_loadu_ps(bias + o + 8 * k);
+  const float* w = weight_t + o;
+  for (int i = 0; i < in; ++i, w += out_padded) {
+    const __m256 xi = _mm256_broadcast_ss(x + i);
+    for (int k = 0; k < kBlocks; ++k)
+      acc[k] = _mm256_fmadd_ps(xi, _mm256_loadu_ps(w + 8 * k), acc[k]);
+  }
+  for (int k = 0; k < kBlocks; ++k) _mm256_storeu_ps(y + o + 8 * k, acc[k]);
+}
+
 __attribute__((target("avx2,fma"))) void LinearAvx2(const float* x, int in, const float* weight_t,
                                                     const float* bias, int out_padded, float* y) {
   int o = 0;
-  for (; o + 32 <= out_padded; o += 32) {
-    __m256 a0 = _mm256_loadu_ps(bias + o), a1 = _mm256_loadu_ps(bias + o + 8);
-    __m256 a2 = _mm256_loadu_ps(bias + o + 16), a3 = _mm256_loadu_ps(bias + o + 24);
-    const float* w = weight_t + o;
-    for (int i = 0; i < in; ++i, w += out_padded) {
-      const __m256 xi = _mm256_broadcast_ss(x + i);
-      a0 = _mm256_fmadd_ps(xi, _mm256_loadu_ps(w), a0);
-      a1 = _mm256_fmadd_ps(xi, _mm256_loadu_ps(w + 8), a1);
-      a2 = _mm256_fmadd_ps(xi, _mm256_loadu_ps(w + 16), a2);
-      a3 = _mm256_fmadd_ps(xi, _mm256_loadu_ps(w + 24), a3);
-    }
-    _mm256_storeu_ps(y + o, a0);
-    _mm256_storeu_ps(y + o + 8, a1);
-    _mm256_storeu_ps(y + o + 16, a2);
-    _mm256_storeu_ps(y + o + 24, a3);
-  }
-  for (; o < out_padded; o += 8) {
-    __m256 a = _mm256_loadu_ps(bias + o);
-    const float* w = weight_t + o;
-    for (int i = 0; i < in; ++i, w += out_padded) {
-      a = _mm256_fmadd_ps(_mm256_broadcast_ss(x + i), _mm256_loadu_ps(w), a);
-    }
-    _mm256_storeu_ps(y + o, a);
-  }
+  for (; o + 64 <= out_padded; o += 64) BlockAvx2<8>(x, in, weight_t, bias, out_padded, o, y);
+  for (; o < out_padded; o += 8) BlockAvx2<1>(x, in, weight_t, bias, out_padded, o, y);
 }
 
 bool HasAvx2() {

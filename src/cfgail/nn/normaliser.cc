@@ -65,8 +65,8 @@ void Normaliser::Normalise(const float* in, int n, float* out) const {
   for (int i = 0; i < n; ++i) {
     const long offset = static_cast<long>(i) * dim_;
     for (int d = 0; d < dim_; ++d) {
-      const double x = std::clamp(static_cast<double>(in[offset + d]), -config_.clip_raw,
-                                  config_.clip_raw);
+      const double x =
+          std::clamp(static_cast<double>(in[offset + d]), -config_.clip_raw, config_.clip_raw);
       out[offset + d] = static_cast<float>(std::clamp((x - mean_[d]) / std_[d], -range, range));
     }
   }

@@ -29,7 +29,8 @@ void DdpgConfig::Validate() const {
   if (!(polyak >= 0.0 && polyak <= 1.0)) {
     Bad("polyak", "must be in [0, 1], got " + std::to_string(polyak));
   }
-  if (!(gamma > 0.0 && gamma < 1.0)) Bad("gamma", "must be in (0, 1), got " + std::to_string(gamma));
+  if (!(gamma > 0.0 && gamma < 1.0))
+    Bad("gamma", "must be in (0, 1), got " + std::to_string(gamma));
   if (!(action_l2 >= 0.0)) Bad("action_l2", "must be >= 0, got " + std::to_string(action_l2));
   if (!(bc_weight >= 0.0)) Bad("bc_weight", "must be >= 0, got " + std::to_string(bc_weight));
   if (clip_target && ClipLow() > clip_target_high) {
@@ -57,10 +58,9 @@ Json DdpgConfig::ToJson() const {
 DdpgConfig DdpgConfig::FromJson(const Json& j) {
   if (!j.is_object()) throw Error("ddpg config: expected a JSON object");
   DdpgConfig c;
-  const std::set<std::string> known = {"hidden",      "actor_lr",        "critic_lr",
-                                       "polyak",      "gamma",           "action_l2",
-                                       "clip_target", "clip_target_low", "clip_target_high",
-                                       "bc_weight"};
+  const std::set<std::string> known = {
+      "hidden",    "actor_lr",    "critic_lr",       "polyak",           "gamma",
+      "action_l2", "clip_target", "clip_target_low", "clip_target_high", "bc_weight"};
   for (const auto& item : j.items()) {
     if (!known.count(item.key())) throw Error("ddpg config: unknown key '" + item.key() + "'");
   }
@@ -73,7 +73,8 @@ DdpgConfig DdpgConfig::FromJson(const Json& j) {
   if (j.contains("gamma")) c.gamma = JsonGet<double>(j, "gamma", where);
   if (j.contains("action_l2")) c.action_l2 = JsonGet<double>(j, "action_l2", where);
   if (j.contains("clip_target")) c.clip_target = JsonGet<bool>(j, "clip_target", where);
-  if (j.contains("clip_target_low")) c.clip_target_low = JsonGet<double>(j, "clip_target_low", where);
+  if (j.contains("clip_target_low"))
+    c.clip_target_low = JsonGet<double>(j, "clip_target_low", where);
   if (j.contains("clip_target_high")) {
     c.clip_target_high = JsonGet<double>(j, "clip_target_high", where);
   }
@@ -100,6 +101,7 @@ struct Ddpg::Impl {
     nn::CopyParameters(*critic, *critic_target);
     for (auto& p : actor_target->parameters()) p.set_requires_grad(false);
     for (auto& p : critic_target->parameters()) p.set_requires_grad(false);
+    actor_params = actor->parameters();
   }
 
   // Q(critic_in, a) of `net`: [B, critic_in_dim], [B, action_dim] -> [B, 1]
@@ -111,6 +113,7 @@ struct Ddpg::Impl {
   int actor_in_dim, critic_in_dim, action_dim;
   torch::nn::Sequential actor, critic, actor_target, critic_target;
   torch::optim::Adam actor_opt, critic_opt;
+  std::vector<torch::Tensor> actor_params;  // handles of actor's parameters, listed once
   nn::FastMlp act_one;
   int64_t act_one_version = -1;  // sum of the actor parameters' versions when act_one was read
 };
@@ -132,7 +135,7 @@ torch::Tensor Ddpg::Act(const torch::Tensor& actor_in) {
 void Ddpg::ActOne(const float* actor_in, float* action_out) {
   // re-read the weights when any in-place change has bumped a parameter's version
   int64_t version = 0;
-  for (const auto& p : impl_->actor->parameters()) version += p._version();
+  for (const auto& p : impl_->actor_params) version += p._version();
   if (version != impl_->act_one_version) {
     impl_->act_one.Refresh(impl_->actor);
     impl_->act_one_version = version;
@@ -175,16 +178,15 @@ void Ddpg::StepActor(const DdpgBatch& batch, DdpgMetrics& metrics) {
   // differentiated for the actor's parameters only (the critic's weight gradients are skipped)
   Impl& m = *impl_;
   const auto pi = m.actor->forward(batch.actor_in);
-  auto actor_loss = -Impl::QOf(m.critic, batch.critic_in, pi).mean() +
-                    config_.action_l2 * pi.pow(2).mean();
+  auto actor_loss =
+      -Impl::QOf(m.critic, batch.critic_in, pi).mean() + config_.action_l2 * pi.pow(2).mean();
   if (config_.bc_weight > 0.0 && batch.bc_actor_in.defined() && batch.bc_actions.defined()) {
     const auto bc = torch::mse_loss(m.actor->forward(batch.bc_actor_in), batch.bc_actions);
     actor_loss = actor_loss + config_.bc_weight * bc;
     metrics.bc_loss = bc.item<double>();
   }
-  auto params = m.actor->parameters();
-  auto grads = torch::autograd::grad({actor_loss}, params);
-  for (size_t i = 0; i < params.size(); ++i) params[i].mutable_grad() = grads[i];
+  auto grads = torch::autograd::grad({actor_loss}, m.actor_params);
+  for (size_t i = 0; i < grads.size(); ++i) m.actor_params[i].mutable_grad() = grads[i];
   m.actor_opt.step();
   metrics.actor_loss = actor_loss.item<double>();
 }
@@ -238,6 +240,7 @@ void Ddpg::Save(const std::string& path) {
   try {
     archive.save_to(temp.string());
   } catch (const c10::Error& e) {
+    std::filesystem::remove(temp);
     throw Error(path + ": cannot write ddpg checkpoint (" + e.what_without_backtrace() + ")");
   }
   std::filesystem::rename(temp, target);
@@ -260,8 +263,8 @@ void Ddpg::Load(const std::string& path) {
     archive.load_from(path);
     torch::Tensor dims;
     archive.read("dims", dims);
-    const auto expected = torch::tensor({fresh->actor_in_dim, fresh->critic_in_dim,
-                                         fresh->action_dim});
+    const auto expected =
+        torch::tensor({fresh->actor_in_dim, fresh->critic_in_dim, fresh->action_dim});
     if (!dims.sizes().equals(expected.sizes()) || !dims.equal(expected)) {
       throw Error(path + ": ddpg checkpoint dims (actor_in, critic_in, action) differ from " +
                   "this agent's");

@@ -191,7 +191,13 @@ void ReplayBuffer::Load(const std::string& path) {
   Get(in, pos, goals.data(), goals.size(), path);
   Get(in, pos, actions.data(), actions.size(), path);
   if (pos != in.size()) throw Error(path + ": replay buffer file has trailing bytes");
-  rng_.SetState(rng);
+  Rng restored;
+  try {
+    restored.SetState(rng);
+  } catch (const Error& e) {
+    throw Error(path + ": " + e.what());
+  }
+  rng_ = restored;
   size_ = size;
   next_ = next;
   obs_ = std::move(obs);
