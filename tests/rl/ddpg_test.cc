@@ -59,15 +59,15 @@ TEST_F(DdpgTest, TargetIsClippedToTheReturnRange) {
   Ddpg free_agent(kActorIn, kCriticIn, kAct, unclipped);
   SetConstantOutput(free_agent.CriticTarget(), -1000.0f);
   EXPECT_TRUE(torch::allclose(free_agent.TargetQ(batch), batch.rewards - 980.0, 1e-4));
-  // explicit bounds
+  // explicit bounds, in units of 1/(1-gamma) = 50
   DdpgConfig bounded = config_;
-  bounded.clip_target_low = -3.0;
-  bounded.clip_target_high = 1.0;
+  bounded.clip_target_low = -0.06;
+  bounded.clip_target_high = 0.02;
   Ddpg bounded_agent(kActorIn, kCriticIn, kAct, bounded);
   SetConstantOutput(bounded_agent.CriticTarget(), -1000.0f);
-  EXPECT_TRUE(bounded_agent.TargetQ(batch).eq(-3.0).all().item<bool>());
+  EXPECT_TRUE(torch::allclose(bounded_agent.TargetQ(batch), torch::full({8, 1}, -3.0), 1e-4));
   SetConstantOutput(bounded_agent.CriticTarget(), 1000.0f);
-  EXPECT_TRUE(bounded_agent.TargetQ(batch).eq(1.0).all().item<bool>());
+  EXPECT_TRUE(torch::allclose(bounded_agent.TargetQ(batch), torch::full({8, 1}, 1.0), 1e-4));
 }
 
 TEST_F(DdpgTest, LossesMatchHandComputation) {

@@ -33,14 +33,13 @@ void DdpgConfig::Validate() const {
     Bad("gamma", "must be in (0, 1), got " + std::to_string(gamma));
   if (!(action_l2 >= 0.0)) Bad("action_l2", "must be >= 0, got " + std::to_string(action_l2));
   if (!(bc_weight >= 0.0)) Bad("bc_weight", "must be >= 0, got " + std::to_string(bc_weight));
-  if (clip_target && ClipLow() > clip_target_high) {
-    Bad("clip_target_low", "must be <= clip_target_high, got " + std::to_string(ClipLow()));
+  if (clip_target && clip_target_low > clip_target_high) {
+    Bad("clip_target_low", "must be <= clip_target_high, got " + std::to_string(clip_target_low));
   }
 }
 
-double DdpgConfig::ClipLow() const {
-  return clip_target_low != 0.0 ? clip_target_low : -1.0 / (1.0 - gamma);
-}
+double DdpgConfig::ClipLow() const { return clip_target_low / (1.0 - gamma); }
+double DdpgConfig::ClipHigh() const { return clip_target_high / (1.0 - gamma); }
 
 Json DdpgConfig::ToJson() const {
   return Json{{"hidden", hidden},
@@ -162,7 +161,7 @@ torch::Tensor Ddpg::TargetQ(const DdpgBatch& batch) {
                        ? (1.0 - batch.stop_bootstrap) * (config_.gamma * next_q)
                        : config_.gamma * next_q;
   auto target = batch.rewards + bootstrap;
-  if (config_.clip_target) target = target.clamp(config_.ClipLow(), config_.clip_target_high);
+  if (config_.clip_target) target = target.clamp(config_.ClipLow(), config_.ClipHigh());
   return target;
 }
 

@@ -23,13 +23,14 @@ struct DdpgConfig {
   double polyak = 0.95;      // target = polyak * target + (1 - polyak) * online
   double gamma = 0.98;
   double action_l2 = 1.0;    // weight of mean(pi^2) in the actor loss
-  bool clip_target = true;   // clip y to [-1/(1-gamma), 0] (needs rewards <= 0)
-  double clip_target_low = 0.0;   // 0: use -1/(1-gamma); else this lower bound
-  double clip_target_high = 0.0;  // upper bound of y
+  bool clip_target = true;        // clip y to [low, high] / (1 - gamma)
+  double clip_target_low = -1.0;  // in units of the horizon 1/(1-gamma): -1 for rewards in [-1, 0]
+  double clip_target_high = 0.0;  // in the same units: 0 for rewards <= 0, 1 for rewards in [0, 1]
   double bc_weight = 0.0;    // weight of the behaviour-cloning term on expert data (0 = off)
 
   void Validate() const;  // throws Error on a bad value
-  double ClipLow() const;  // lower bound of y: clip_target_low, or -1/(1-gamma) when it is 0
+  double ClipLow() const;   // lower bound of y: clip_target_low / (1 - gamma)
+  double ClipHigh() const;  // upper bound of y: clip_target_high / (1 - gamma)
   Json ToJson() const;
   static DdpgConfig FromJson(const Json& j);  // missing keys keep defaults; unknown keys are errors
 };

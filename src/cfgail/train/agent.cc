@@ -99,21 +99,20 @@ struct Agent::Impl : expert::Policy {
     }
   }
 
-  // DDPG's target bounds follow the reward's range: [-1/(1-gamma), 0] for the sparse env reward
-  // and log D, [0, 1/(1-gamma)] for D, [0, clip/(1-gamma)] for -log(1 - D)
+  // DDPG's target bounds follow the reward's range, in units of 1/(1-gamma): [-1, 0] for the
+  // sparse env reward and log D, [0, 1] for D, [0, clip] for -log(1 - D)
   static rl::DdpgConfig DdpgConfigFor(const TrainConfig& c) {
     rl::DdpgConfig d = c.ddpg;
-    if (!d.clip_target || c.GetMethod() == Method::kHer) return d;
-    const double horizon = 1.0 / (1.0 - d.gamma);
+    if (c.GetMethod() == Method::kHer) return d;
     switch (gail::ParseRewardTransform(c.reward)) {
       case gail::RewardTransform::kProb:
-        d.clip_target_low = 0.0, d.clip_target_high = horizon;
+        d.clip_target_low = 0.0, d.clip_target_high = 1.0;
         break;
       case gail::RewardTransform::kLogProb:
-        d.clip_target_low = -c.discriminator.reward_clip * horizon, d.clip_target_high = 0.0;
+        d.clip_target_low = -c.discriminator.reward_clip, d.clip_target_high = 0.0;
         break;
       case gail::RewardTransform::kNegLog1m:
-        d.clip_target_low = 0.0, d.clip_target_high = c.discriminator.reward_clip * horizon;
+        d.clip_target_low = 0.0, d.clip_target_high = c.discriminator.reward_clip;
         break;
     }
     return d;
