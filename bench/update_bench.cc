@@ -9,12 +9,14 @@
 #include <string>
 #include <vector>
 
-#include "bench.h"
+#include "bench/bench.h"
 #include "cfgail/core/rng.h"
 #include "cfgail/nn/mlp.h"
 #include "cfgail/nn/normaliser.h"
 #include "cfgail/rl/ddpg.h"
 #include "cfgail/rl/replay_buffer.h"
+#include "cfgail/train/agent.h"
+#include "cfgail/train/config.h"
 
 namespace cfgail::bench {
 namespace {
@@ -143,6 +145,34 @@ Json BenchHer(const BenchOptions& options, RandomData& data, rl::Ddpg& agent) {
               {"targets_every", kUpdatesPerTargets}};
 }
 
+// One full training cycle of a method through train::Agent (SCM finetuning, D updates with
+// counterfactuals, 40 DDPG updates, targets), on random FetchPush-shaped data with 10 expert
+// episodes. updates_per_s counts DDPG updates, so the rows compare whole methods.
+Json BenchMethodCycle(const BenchOptions& options, const std::string& method, RandomData& data,
+                      rl::ReplayBuffer& expert) {
+  train::TrainConfig config;
+  config.method = method;
+  train::Agent agent(config, {kObs, kGoal, kAction}, FetchReward);
+  Rng rng(3);
+  std::vector<double> cycle_ms;
+  const double round_seconds = options.seconds / std::max(1, options.repeats);
+  for (int r = 0; r < options.repeats; ++r) {
+    int cycles = 0;
+    const auto start = Clock::now();
+    while (cycles == 0 || std::chrono::duration<double>(Clock::now() - start).count() < round_seconds) {
+      agent.TrainCycle(data.buffer, method == "her" ? nullptr : &expert, rng);
+      ++cycles;
+    }
+    cycle_ms.push_back(1e3 * std::chrono::duration<double>(Clock::now() - start).count() / cycles);
+  }
+  const double ms = Median(cycle_ms);
+  return Json{{"updates_per_s", 1e3 * config.updates_per_cycle / ms},
+              {"split_ms", {{"cycle", ms}}},
+              {"ddpg_updates_per_cycle", config.updates_per_cycle},
+              {"d_updates_per_cycle", method == "her" ? 0 : config.discriminator.updates_per_cycle},
+              {"scm_updates_per_cycle", method == "cf-goalgail" ? config.scm.updates_per_cycle : 0}};
+}
+
 }  // namespace
 
 Json BenchUpdate(const BenchOptions& options) {
@@ -153,6 +183,11 @@ Json BenchUpdate(const BenchOptions& options) {
   rl::Ddpg agent(kObs + kGoal, kObs + kGoal, kAction, rl::DdpgConfig{});
   Json methods = Json::object();
   methods["her"] = BenchHer(options, data, agent);
+  // whole cycles of each method, relative to the same cycle of her
+  RandomData expert(10);
+  for (const std::string method : {"her", "goalgail", "cf-goalgail"}) {
+    methods[method + " cycle"] = BenchMethodCycle(options, method, data, expert.buffer);
+  }
   // batch-1 actor inference: the cached-weight ActOne and LibTorch's own forward
   std::vector<float> in(kObs + kGoal, 0.1f), out(kAction);
   const double act_one_us =

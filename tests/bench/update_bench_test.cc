@@ -1,9 +1,9 @@
-// Runs the 'her' update benchmark with a tiny budget and checks its JSON shape.
+// Runs the update benchmark (her phases, every method's cycle) with a tiny budget and checks its JSON shape.
 #include <gtest/gtest.h>
 
 #include <cstdio>
 
-#include "bench.h"
+#include "bench/bench.h"
 
 namespace cfgail::bench {
 namespace {
@@ -18,6 +18,9 @@ TEST(UpdateBenchTest, HerRowHasRatesAndSplit) {
   EXPECT_GT(her.at("updates_per_s").get<double>(), 0.0);
   for (const char* phase : {"sampling", "batch_tensors", "actor", "critic", "targets"}) {
     EXPECT_GT(her.at("split_ms").at(phase).get<double>(), 0.0) << phase;
+  }
+  for (const char* row : {"her cycle", "goalgail cycle", "cf-goalgail cycle"}) {
+    EXPECT_GT(result.at("methods").at(row).at("updates_per_s").get<double>(), 0.0) << row;
   }
   EXPECT_GT(result.at("act_one_us").get<double>(), 0.0);
   EXPECT_GT(result.at("act_torch_us").get<double>(), 0.0);
