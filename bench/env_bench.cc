@@ -1,0 +1,93 @@
+// BenchEnv: env steps/s of each Fetch task with its scripted expert acting, beside the limit of
+// 20 raw mj_step calls from the very states the env stepped from, measured in the same run.
+// Only Step is timed: Reset, the expert's Act (the Slide expert's strike planning included) and
+// the snapshots taken for the limit are not.
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <chrono>
+#include <memory>
+#include <vector>
+
+#include "bench.h"
+#include "cfgail/env/fetch_env.h"
+#include "cfgail/expert/policy.h"
+
+namespace cfgail::bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point from) {
+  return std::chrono::duration<double>(Clock::now() - from).count();
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// One measurement: env steps/s over whole episodes (at least one) for `seconds`, then the raw
+// limit from the states recorded before each step.
+struct Rates {
+  double env_steps_per_s;
+  double limit_steps_per_s;
+};
+
+Rates MeasureOnce(env::FetchEnv& fetch, expert::Policy& expert, double seconds, uint64_t& seed) {
+  // expert episodes: time each Step, snapshot the state it starts from
+  std::vector<env::FetchEnv::Snapshot> states;
+  double step_time = 0.0;
+  const auto start = Clock::now();
+  while (states.empty() || Seconds(start) < seconds) {
+    env::GoalObservation obs = fetch.Reset(seed++);
+    expert.Reset();
+    for (int t = 0; t < fetch.MaxEpisodeSteps(); ++t) {
+      const std::vector<double> action = expert.Act(obs);
+      states.push_back(fetch.SaveSnapshot());
+      const auto step_start = Clock::now();
+      obs = fetch.Step(action).obs;
+      step_time += Seconds(step_start);
+    }
+  }
+  // the limit: n_substeps raw mj_step calls from each recorded state
+  const mjModel* model = fetch.Model();
+  mjData* data = fetch.Data();
+  const int substeps = fetch.Task().n_substeps;
+  double raw_time = 0.0;
+  for (const auto& state : states) {
+    fetch.RestoreSnapshot(state);
+    const auto raw_start = Clock::now();
+    for (int i = 0; i < substeps; ++i) mj_step(model, data);
+    raw_time += Seconds(raw_start);
+  }
+  const double n = static_cast<double>(states.size());
+  return {n / step_time, n / raw_time};
+}
+
+}  // namespace
+
+Json BenchEnv(const BenchOptions& options) {
+  Json tasks = Json::object();
+  for (const std::string& name : env::EnvNames()) {
+    env::FetchEnv fetch(env::FetchTaskByName(name));
+    std::unique_ptr<expert::Policy> expert = expert::MakeExpert(fetch);
+    // repeat and take the medians of the env rate, the limit and their ratio
+    std::vector<double> env_rates, limit_rates, ratios;
+    const int repeats = std::max(1, options.repeats);
+    uint64_t seed = 0;
+    for (int r = 0; r < repeats; ++r) {
+      const Rates rates = MeasureOnce(fetch, *expert, options.seconds / repeats, seed);
+      env_rates.push_back(rates.env_steps_per_s);
+      limit_rates.push_back(rates.limit_steps_per_s);
+      ratios.push_back(rates.env_steps_per_s / rates.limit_steps_per_s);
+    }
+    tasks[name] = {{"env_steps_per_s", Median(env_rates)},
+                   {"limit_steps_per_s", Median(limit_rates)},
+                   {"ratio", Median(ratios)}};
+  }
+  return {{"tasks", tasks}};
+}
+
+}  // namespace cfgail::bench
