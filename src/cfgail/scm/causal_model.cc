@@ -1,0 +1,262 @@
+// CausalModel: the two VAEs of the SCM (sections 3.1-3.2), their alternating update (Fig. 2),
+// the deterministic encoders, counterfactual motivators (eq. 6), the inference noise mu_u*
+// (section 4.3) and checkpoint files.
+#include "cfgail/scm/causal_model.h"
+
+#include <string>
+
+#include "cfgail/core/error.h"
+#include "cfgail/core/files.h"
+#include "cfgail/scm/vae.h"
+
+namespace cfgail::scm {
+namespace {
+
+const char* const kWhere = "scm config";
+
+// `defaults` overwritten by the keys of `j`; a key that `defaults` lacks is an Error naming it
+Json MergeKnownKeys(const Json& defaults, const Json& j, const std::string& where) {
+  if (!j.is_object()) throw Error(where + ": expected a JSON object");
+  Json merged = defaults;
+  for (const auto& [key, value] : j.items()) {
+    if (!defaults.contains(key)) {
+      std::string known;
+      for (const auto& [name, unused] : defaults.items())
+        known += (known.empty() ? "" : ", ") + name;
+      throw Error(where + ": unknown key '" + key + "' (expected one of " + known + ")");
+    }
+    merged[key] = value;
+  }
+  return merged;
+}
+
+}  // namespace
+
+void ScmConfig::Validate() const {
+  const auto fail = [](const std::string& what) { throw Error(std::string(kWhere) + ": " + what); };
+  if (u_dim <= 0) fail("u_dim must be > 0, got " + std::to_string(u_dim));
+  if (m_dim <= 0) fail("m_dim must be > 0, got " + std::to_string(m_dim));
+  if (hidden.empty()) fail("hidden must list at least one layer width");
+  for (int width : hidden) {
+    if (width <= 0) fail("hidden widths must be positive, got " + std::to_string(width));
+  }
+  if (!(lr > 0.0)) fail("lr must be > 0, got " + std::to_string(lr));
+  if (!(kl_weight >= 0.0)) fail("kl_weight must be >= 0, got " + std::to_string(kl_weight));
+  if (batch_size <= 0) fail("batch_size must be > 0, got " + std::to_string(batch_size));
+  if (pretrain_iterations < 0) {
+    fail("pretrain_iterations must be >= 0, got " + std::to_string(pretrain_iterations));
+  }
+  if (updates_per_cycle < 0) {
+    fail("updates_per_cycle must be >= 0, got " + std::to_string(updates_per_cycle));
+  }
+}
+
+Json ScmConfig::ToJson() const {
+  return Json{{"u_dim", u_dim},
+              {"m_dim", m_dim},
+              {"hidden", hidden},
+              {"lr", lr},
+              {"kl_weight", kl_weight},
+              {"batch_size", batch_size},
+              {"pretrain_iterations", pretrain_iterations},
+              {"updates_per_cycle", updates_per_cycle}};
+}
+
+ScmConfig ScmConfig::FromJson(const Json& j) {
+  // missing keys keep their defaults
+  const Json merged = MergeKnownKeys(ScmConfig{}.ToJson(), j, kWhere);
+  ScmConfig c;
+  c.u_dim = JsonGet<int>(merged, "u_dim", kWhere);
+  c.m_dim = JsonGet<int>(merged, "m_dim", kWhere);
+  c.hidden = JsonGet<std::vector<int>>(merged, "hidden", kWhere);
+  c.lr = JsonGet<double>(merged, "lr", kWhere);
+  c.kl_weight = JsonGet<double>(merged, "kl_weight", kWhere);
+  c.batch_size = JsonGet<int>(merged, "batch_size", kWhere);
+  c.pretrain_iterations = JsonGet<int>(merged, "pretrain_iterations", kWhere);
+  c.updates_per_cycle = JsonGet<int>(merged, "updates_per_cycle", kWhere);
+  c.Validate();
+  return c;
+}
+
+struct CausalModel::Impl {
+  int s_dim, g_dim, a_dim;
+  Vae u_vae;  // q^u(u | s, g, a), d^u(u) -> (s, g, a)
+  Vae m_vae;  // q^m(m | s, g, u), d^m(m) -> (s, g, u)
+  torch::optim::Adam u_optimiser, m_optimiser;
+  torch::Tensor mu_u_star;  // [u_dim] float64, running mean of e_u
+  int64_t mu_u_count = 0;   // rows behind mu_u_star
+
+  Impl(int s, int g, int a, const ScmConfig& config)
+      : s_dim(s),
+        g_dim(g),
+        a_dim(a),
+        u_vae(s + g + a, config.u_dim, config.hidden),
+        m_vae(s + g + config.u_dim, config.m_dim, config.hidden),
+        u_optimiser(u_vae->parameters(), torch::optim::AdamOptions(config.lr)),
+        m_optimiser(m_vae->parameters(), torch::optim::AdamOptions(config.lr)),
+        mu_u_star(torch::zeros({config.u_dim}, torch::kFloat64)) {}
+
+  // s [B, s_dim], g [B, g_dim], third [B, third_dim] -> [B, s_dim + g_dim + third_dim]
+  torch::Tensor Join(const torch::Tensor& s, const torch::Tensor& g, const torch::Tensor& third,
+                     int third_dim, const char* third_name) const {
+    TORCH_CHECK(s.dim() == 2 && s.size(1) == s_dim, "CausalModel: expected s [B, ", s_dim,
+                "], got ", s.sizes());
+    TORCH_CHECK(g.dim() == 2 && g.size(1) == g_dim && g.size(0) == s.size(0),
+                "CausalModel: expected g [", s.size(0), ", ", g_dim, "], got ", g.sizes());
+    TORCH_CHECK(third.dim() == 2 && third.size(1) == third_dim && third.size(0) == s.size(0),
+                "CausalModel: expected ", third_name, " [", s.size(0), ", ", third_dim, "], got ",
+                third.sizes());
+    return torch::cat({s, g, third}, /*dim=*/1);
+  }
+
+  // the architecture a checkpoint must match
+  std::string Signature(const ScmConfig& config) const {
+    return Json{{"module", "causal_model"}, {"s_dim", s_dim},        {"g_dim", g_dim},
+                {"a_dim", a_dim},           {"u_dim", config.u_dim}, {"m_dim", config.m_dim},
+                {"hidden", config.hidden}}
+        .dump();
+  }
+};
+
+CausalModel::CausalModel(int s_dim, int g_dim, int a_dim, const ScmConfig& config)
+    : config_(config) {
+  config_.Validate();
+  if (s_dim <= 0 || g_dim <= 0 || a_dim <= 0) {
+    throw Error("CausalModel: dimensions must be > 0, got s " + std::to_string(s_dim) + ", g " +
+                std::to_string(g_dim) + ", a " + std::to_string(a_dim));
+  }
+  impl_ = std::make_shared<Impl>(s_dim, g_dim, a_dim, config_);
+}
+
+// s [B, s_dim], g [B, g_dim], a [B, a_dim]
+ScmMetrics CausalModel::Update(const torch::Tensor& s, const torch::Tensor& g,
+                               const torch::Tensor& a) {
+  Impl& impl = *impl_;
+  ScmMetrics metrics;
+
+  // (1) the u-VAE on (s, g, a), eq. 4
+  const torch::Tensor sga = impl.Join(s, g, a, impl.a_dim, "a");
+  const VaeLoss u_loss = impl.u_vae->Loss(sga, config_.kl_weight);
+  impl.u_optimiser.zero_grad();
+  u_loss.total.backward();
+  impl.u_optimiser.step();
+  metrics.u_recon = u_loss.recon.item<double>();
+  metrics.u_kl = u_loss.kl.item<double>();
+
+  // (2) u ~ q^u(u | s, g, a) from the updated encoder, no gradient into the u-VAE
+  torch::Tensor u;
+  {
+    torch::NoGradGuard no_grad;
+    const auto [mu, logvar] = impl.u_vae->Encode(sga);
+    u = Reparameterise(mu, logvar);
+  }
+
+  // (3) the m-VAE on (s, g, u), eq. 5
+  const VaeLoss m_loss = impl.m_vae->Loss(torch::cat({s, g, u}, /*dim=*/1), config_.kl_weight);
+  impl.m_optimiser.zero_grad();
+  m_loss.total.backward();
+  impl.m_optimiser.step();
+  metrics.m_recon = m_loss.recon.item<double>();
+  metrics.m_kl = m_loss.kl.item<double>();
+  return metrics;
+}
+
+// e_u(s, g, a) = mu_u: [B, u_dim]
+torch::Tensor CausalModel::EncodeU(const torch::Tensor& s, const torch::Tensor& g,
+                                   const torch::Tensor& a) {
+  torch::NoGradGuard no_grad;
+  return impl_->u_vae->Encode(impl_->Join(s, g, a, impl_->a_dim, "a")).first;
+}
+
+// e_m(s, g, u) = mu_m: [B, m_dim]
+torch::Tensor CausalModel::EncodeM(const torch::Tensor& s, const torch::Tensor& g,
+                                   const torch::Tensor& u) {
+  torch::NoGradGuard no_grad;
+  return impl_->m_vae->Encode(impl_->Join(s, g, u, config_.u_dim, "u")).first;
+}
+
+// eq. 6: abduction u = e_u(s, g, a), intervention g -> g', prediction e_m(s, g', u): [B, m_dim]
+torch::Tensor CausalModel::CounterfactualMotivator(const torch::Tensor& s, const torch::Tensor& g,
+                                                   const torch::Tensor& a,
+                                                   const torch::Tensor& g_prime) {
+  return EncodeM(s, g_prime, EncodeU(s, g, a));
+}
+
+// eq. 9-10: e_m(s, g, mu_u*) with mu_u* on every row: [B, m_dim]
+torch::Tensor CausalModel::Motivator(const torch::Tensor& s, const torch::Tensor& g) {
+  const torch::Tensor u = InferenceNoise().to(s.dtype()).expand({s.size(0), config_.u_dim});
+  return EncodeM(s, g, u);
+}
+
+// section 4.3: count-weighted running mean of e_u over every row ever passed
+void CausalModel::UpdateInferenceNoise(const torch::Tensor& s, const torch::Tensor& g,
+                                       const torch::Tensor& a) {
+  const int64_t n = s.size(0);
+  if (n == 0) return;
+  const torch::Tensor batch_mean = EncodeU(s, g, a).to(torch::kFloat64).mean(0);
+  Impl& impl = *impl_;
+  impl.mu_u_count += n;
+  impl.mu_u_star += (batch_mean - impl.mu_u_star) * (static_cast<double>(n) / impl.mu_u_count);
+}
+
+// [u_dim] float32
+torch::Tensor CausalModel::InferenceNoise() const { return impl_->mu_u_star.to(torch::kFloat32); }
+
+void CausalModel::Save(const std::string& path) {
+  // both VAEs, both optimisers and mu_u* in one archive, written to a temp file and renamed
+  Impl& impl = *impl_;
+  torch::serialize::OutputArchive archive, u_vae, m_vae, u_optimiser, m_optimiser;
+  archive.write("signature", c10::IValue(impl.Signature(config_)));
+  impl.u_vae->save(u_vae);
+  impl.m_vae->save(m_vae);
+  impl.u_optimiser.save(u_optimiser);
+  impl.m_optimiser.save(m_optimiser);
+  archive.write("u_vae", u_vae);
+  archive.write("m_vae", m_vae);
+  archive.write("u_optimiser", u_optimiser);
+  archive.write("m_optimiser", m_optimiser);
+  archive.write("mu_u_star", impl.mu_u_star);
+  archive.write("mu_u_count", torch::tensor(impl.mu_u_count, torch::kInt64));
+  std::string bytes;
+  archive.save_to([&bytes](const void* data, size_t size) {
+    bytes.append(static_cast<const char*>(data), size);
+    return size;
+  });
+  WriteFileAtomic(path, bytes);
+}
+
+void CausalModel::Load(const std::string& path) {
+  const std::string bytes = ReadFile(path);
+  Impl& impl = *impl_;
+  try {
+    torch::serialize::InputArchive archive, u_vae, m_vae, u_optimiser, m_optimiser;
+    archive.load_from(bytes.data(), bytes.size());
+    // the architecture must match before any tensor is read
+    c10::IValue signature;
+    archive.read("signature", signature);
+    const std::string expected = impl.Signature(config_);
+    if (!signature.isString() || signature.toStringRef() != expected) {
+      throw Error(path + ": checkpoint is " +
+                  (signature.isString() ? signature.toStringRef() : "not a causal model") +
+                  ", expected " + expected);
+    }
+    archive.read("u_vae", u_vae);
+    archive.read("m_vae", m_vae);
+    archive.read("u_optimiser", u_optimiser);
+    archive.read("m_optimiser", m_optimiser);
+    impl.u_vae->load(u_vae);
+    impl.m_vae->load(m_vae);
+    impl.u_optimiser.load(u_optimiser);
+    impl.m_optimiser.load(m_optimiser);
+    torch::Tensor mu_u_star, mu_u_count;
+    archive.read("mu_u_star", mu_u_star);
+    archive.read("mu_u_count", mu_u_count);
+    impl.mu_u_star = mu_u_star.to(torch::kFloat64).clone();
+    impl.mu_u_count = mu_u_count.item<int64_t>();
+  } catch (const c10::Error& e) {
+    throw Error(path + ": not a readable causal model checkpoint (" + e.what_without_backtrace() +
+                ")");
+  }
+}
+
+}  // namespace cfgail::scm
