@@ -37,14 +37,13 @@ void DiscriminatorConfig::Validate() const {
   for (int width : hidden) {
     if (width <= 0) fail("hidden widths must be positive, got " + std::to_string(width));
   }
-  if (!(lr > 0.0)) fail("lr must be > 0, got " + std::to_string(lr));
+  if (!(lr > 0.0)) fail("lr must be > 0, got " + Json(lr).dump());
   if (batch_size <= 0) fail("batch_size must be > 0, got " + std::to_string(batch_size));
   if (updates_per_cycle < 0) {
     fail("updates_per_cycle must be >= 0, got " + std::to_string(updates_per_cycle));
   }
-  if (!(grad_penalty >= 0.0))
-    fail("grad_penalty must be >= 0, got " + std::to_string(grad_penalty));
-  if (!(reward_clip > 0.0)) fail("reward_clip must be > 0, got " + std::to_string(reward_clip));
+  if (!(grad_penalty >= 0.0)) fail("grad_penalty must be >= 0, got " + Json(grad_penalty).dump());
+  if (!(reward_clip > 0.0)) fail("reward_clip must be > 0, got " + Json(reward_clip).dump());
 }
 
 Json DiscriminatorConfig::ToJson() const {

@@ -1,5 +1,6 @@
 // The pure functions of gail: the GAIL loss (eq. 7 / eq. 8), the gradient penalty and the
 // transforms from logits to rewards.
+#include <algorithm>
 #include <string>
 
 #include "cfgail/core/error.h"

@@ -40,8 +40,8 @@ void ScmConfig::Validate() const {
   for (int width : hidden) {
     if (width <= 0) fail("hidden widths must be positive, got " + std::to_string(width));
   }
-  if (!(lr > 0.0)) fail("lr must be > 0, got " + std::to_string(lr));
-  if (!(kl_weight >= 0.0)) fail("kl_weight must be >= 0, got " + std::to_string(kl_weight));
+  if (!(lr > 0.0)) fail("lr must be > 0, got " + Json(lr).dump());
+  if (!(kl_weight >= 0.0)) fail("kl_weight must be >= 0, got " + Json(kl_weight).dump());
   if (batch_size <= 0) fail("batch_size must be > 0, got " + std::to_string(batch_size));
   if (pretrain_iterations < 0) {
     fail("pretrain_iterations must be >= 0, got " + std::to_string(pretrain_iterations));
