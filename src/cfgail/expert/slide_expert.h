@@ -3,6 +3,10 @@
 // state: each candidate strike (direction, speed) is simulated to the last step of the episode
 // from a snapshot, the final puck position corrects the next candidate (a shooting method), and
 // the first candidate that ends within the plan tolerance of the goal, or the best one, is flown.
+// Snapshot replay is exact, so the flown strike ends where its simulation did. Measured: about 85 %
+// success at step 50 (below the 90 % aim). Goals beyond about 0.65 m need more puck speed than a
+// strike from a standing start gives in time, and near-x strikes hit the flat finger face, whose
+// normal, not the aim, sets the puck's direction.
 #pragma once
 
 #include <string>
