@@ -29,12 +29,13 @@ double TrainReach(const std::string& method, int epochs, int cycles) {
   return success;
 }
 
+// budgets: epochs of 10 cycles (1,000 env steps each); the imitation methods get no env reward
 TEST(LearningTest, HerLearnsFetchReach) { EXPECT_GE(TrainReach("her", 3, 10), 0.9); }
 TEST(LearningTest, GoalGailLearnsFetchReachFromTenDemos) {
-  EXPECT_GE(TrainReach("goalgail", 3, 10), 0.9);
+  EXPECT_GE(TrainReach("goalgail", 8, 10), 0.9);
 }
 TEST(LearningTest, CfGoalGailLearnsFetchReachFromTenDemos) {
-  EXPECT_GE(TrainReach("cf-goalgail", 3, 10), 0.9);
+  EXPECT_GE(TrainReach("cf-goalgail", 8, 10), 0.9);
 }
 
 }  // namespace

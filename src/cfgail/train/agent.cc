@@ -89,14 +89,19 @@ struct Agent::Impl : expert::Policy {
         transform(gail::ParseRewardTransform(c.reward)),
         obs_norm(d.obs, c.normaliser),
         goal_norm(d.goal, c.normaliser),
-        ddpg(method == Method::kCfGoalGail ? c.scm.m_dim : d.obs + d.goal, d.obs + d.goal,
-             d.action, DdpgConfigFor(c)) {
+        ddpg(ActorInDim(c, d), d.obs + d.goal, d.action, DdpgConfigFor(c)) {
     if (method != Method::kHer) {
       disc = std::make_unique<gail::Discriminator>(d.obs + d.goal + d.action, c.discriminator);
     }
     if (method == Method::kCfGoalGail) {
       scm = std::make_unique<scm::CausalModel>(d.obs, d.goal, d.action, c.scm);
     }
+  }
+
+  // pi(s, g), pi(s, g, m) or pi(m)
+  static int ActorInDim(const TrainConfig& c, AgentDims d) {
+    if (c.GetMethod() != Method::kCfGoalGail) return d.obs + d.goal;
+    return c.PolicyOnMotivatorOnly() ? c.scm.m_dim : d.obs + d.goal + c.scm.m_dim;
   }
 
   // DDPG's target bounds follow the reward's range, in units of 1/(1-gamma): [-1, 0] for the
@@ -130,10 +135,14 @@ struct Agent::Impl : expert::Policy {
     return r;
   }
 
-  // the actor's input: (s, g) normalised, or the motivator m = e_m(s, g, mu_u*) (eq. 9-10)
+  // the actor's input: (s, g) normalised, or with the motivator m = e_m(s, g, mu_u*) (eq. 9-10)
   torch::Tensor ActorIn(const torch::Tensor& s, const torch::Tensor& g) {
-    if (scm) return scm->Motivator(s, g);
-    return torch::cat({s, g}, 1);
+    if (!scm) return torch::cat({s, g}, 1);
+    return WithMotivator(s, g, scm->Motivator(s, g));
+  }
+  // (s, g, m) or m alone, for a given (possibly counterfactual) motivator m [B, m_dim]
+  torch::Tensor WithMotivator(const torch::Tensor& s, const torch::Tensor& g, const torch::Tensor& m) {
+    return config.PolicyOnMotivatorOnly() ? m : torch::cat({s, g, m}, 1);
   }
 
   // D's input (s, g, a) [B, obs + goal + action]
@@ -170,7 +179,7 @@ struct Agent::Impl : expert::Policy {
     const torch::Tensor s = src.s.index_select(0, goals.index);
     const torch::Tensor m_prime = scm->CounterfactualMotivator(
         s, src.g.index_select(0, goals.index), src.a.index_select(0, goals.index), goals.normalised);
-    return DIn(s, goals.normalised, ddpg.Act(m_prime));
+    return DIn(s, goals.normalised, ddpg.Act(WithMotivator(s, goals.normalised, m_prime)));
   }
 
   // expert::Policy: the deterministic trained policy on one observation
@@ -179,13 +188,9 @@ struct Agent::Impl : expert::Policy {
     std::vector<float> g(obs.desired_goal.begin(), obs.desired_goal.end());
     obs_norm.Normalise(s.data(), 1, s.data());
     goal_norm.Normalise(g.data(), 1, g.data());
-    std::vector<float> in;
-    if (scm) {
-      in = ToVector(scm->Motivator(ToTensor(s.data(), 1, dims.obs), ToTensor(g.data(), 1, dims.goal)));
-    } else {
-      in = s;
-      in.insert(in.end(), g.begin(), g.end());
-    }
+    std::vector<float> in = s;
+    in.insert(in.end(), g.begin(), g.end());
+    if (scm) in = ToVector(ActorIn(ToTensor(s.data(), 1, dims.obs), ToTensor(g.data(), 1, dims.goal)));
     std::vector<float> action(dims.action);
     ddpg.ActOne(in.data(), action.data());
     return std::vector<double>(action.begin(), action.end());
@@ -340,9 +345,10 @@ CounterfactualQuality Agent::MeasureCounterfactuals(
   // the policy's action for g' without abduction, and with it (eq. 6) for cf-goalgail
   const torch::Tensor plain = a.ddpg.Act(a.ActorIn(s, goals.normalised));
   const torch::Tensor cf =
-      a.scm ? a.ddpg.Act(a.scm->CounterfactualMotivator(s, e.g.index_select(0, goals.index),
-                                                        e.a.index_select(0, goals.index),
-                                                        goals.normalised))
+      a.scm ? a.ddpg.Act(a.WithMotivator(
+                  s, goals.normalised,
+                  a.scm->CounterfactualMotivator(s, e.g.index_select(0, goals.index),
+                                                 e.a.index_select(0, goals.index), goals.normalised)))
             : plain;
   const std::vector<float> cf_v = ToVector(cf), plain_v = ToVector(plain);
   // L2 distances to the expert's own action for (s, g') over the compared dims

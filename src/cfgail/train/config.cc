@@ -58,6 +58,8 @@ void TrainConfig::Validate() const {
   Require(cf_per_sample > 0, "cf_per_sample", "> 0", cf_per_sample);
   Require(cf_source == "policy" || cf_source == "expert", "cf_source", "'policy' or 'expert'",
           cf_source);
+  Require(policy_input == "state-goal-motivator" || policy_input == "motivator", "policy_input",
+          "'state-goal-motivator' or 'motivator'", policy_input);
   Require(reward_samples > 0, "reward_samples", "a positive integer", reward_samples);
   for (int e : trajectory_epochs) {
     Require(e >= 1 && e <= epochs, "trajectory_epochs", "epochs in [1, epochs]", e);
@@ -93,6 +95,7 @@ Json TrainConfig::ToJson() const {
               {"cf_sigma", cf_sigma},
               {"cf_per_sample", cf_per_sample},
               {"cf_source", cf_source},
+              {"policy_input", policy_input},
               {"reward_samples", reward_samples},
               {"trajectory_epochs", trajectory_epochs},
               {"normaliser",
@@ -136,6 +139,7 @@ TrainConfig TrainConfig::FromJson(const Json& j) {
   Read(j, "cf_sigma", c.cf_sigma);
   Read(j, "cf_per_sample", c.cf_per_sample);
   Read(j, "cf_source", c.cf_source);
+  Read(j, "policy_input", c.policy_input);
   Read(j, "reward_samples", c.reward_samples);
   Read(j, "trajectory_epochs", c.trajectory_epochs);
   if (j.contains("normaliser")) {
@@ -149,11 +153,18 @@ TrainConfig TrainConfig::FromJson(const Json& j) {
     Read(n, "clip_raw", c.normaliser.clip_raw);
     Read(n, "clip_range", c.normaliser.clip_range);
   }
-  if (j.contains("ddpg")) c.ddpg = rl::DdpgConfig::FromJson(j.at("ddpg"));
-  if (j.contains("discriminator")) {
-    c.discriminator = gail::DiscriminatorConfig::FromJson(j.at("discriminator"));
-  }
-  if (j.contains("scm")) c.scm = scm::ScmConfig::FromJson(j.at("scm"));
+  // nested configs: given keys over this config's defaults
+  auto nested = [&j](const char* key, const Json& defaults) {
+    Json merged = defaults;
+    if (j.contains(key)) {
+      if (!j.at(key).is_object()) throw Error(std::string(kWhere) + ": '" + key + "' must be an object");
+      for (const auto& item : j.at(key).items()) merged[item.key()] = item.value();
+    }
+    return merged;
+  };
+  c.ddpg = rl::DdpgConfig::FromJson(nested("ddpg", c.ddpg.ToJson()));
+  c.discriminator = gail::DiscriminatorConfig::FromJson(nested("discriminator", c.discriminator.ToJson()));
+  c.scm = scm::ScmConfig::FromJson(nested("scm", c.scm.ToJson()));
   return c;
 }
 

@@ -21,6 +21,15 @@ Method ParseMethod(const std::string& name);  // "her", "goalgail", "cf-goalgail
 std::string MethodName(Method method);
 const std::vector<std::string>& MethodNames();
 
+// The discriminator defaults of GoalGAIL: the gradient penalty with lambda 10 and 20 batches of
+// 256 per cycle.
+inline gail::DiscriminatorConfig GoalGailDiscriminator() {
+  gail::DiscriminatorConfig d;
+  d.grad_penalty = 10.0;
+  d.updates_per_cycle = 20;
+  return d;
+}
+
 // Every setting of a run; written fully resolved into <run>/config.json. Defaults follow the
 // baselines HER settings (DESIGN.md "Methods").
 struct TrainConfig {
@@ -46,14 +55,21 @@ struct TrainConfig {
   // demonstrations (goalgail, cf-goalgail)
   std::string demos;               // dataset folder; empty: record num_demos with the expert
   int num_demos = 10;
-  std::string reward = "d";        // D -> reward transform: d | log-d | neg-log-1m-d
+  // GoalGAIL's recipe (Ding et al. 2019): r = log D with the bootstrap stopped where the
+  // (relabelled) goal is reached and a gradient penalty on D. The paper writes r = D: with the
+  // stop on success a positive reward teaches the agent to avoid the goal, and without it D
+  // alone did not learn FetchReach here (see results/), so `d` is an option, not the default.
+  std::string reward = "log-d";    // D -> reward transform: d | log-d | neg-log-1m-d
   int expert_mix = 0;              // expert transitions appended to each DDPG batch
-  bool stop_bootstrap_on_success = false;  // y = r where the (relabelled) goal is reached
+  bool stop_bootstrap_on_success = true;  // y = r where the (relabelled) goal is reached
 
   // the paper's method (cf-goalgail)
   double cf_sigma = 0.05;          // std (m) of g' ~ N(g, diag(sigma^2)), eq. 8
   double cf_per_sample = 1.0;      // counterfactual rows per policy row on D's policy side
   std::string cf_source = "policy";  // policy (Algorithm 1) | expert (section 4.2)
+  // the actor's input: pi(s, g, m) as eq. 8-9 write it (state-goal-motivator), or m alone as the
+  // text of section 4.3 says (motivator); m = e_m(s, g, mu_u*)
+  std::string policy_input = "state-goal-motivator";
 
   // logging
   int reward_samples = 512;        // D samples per side written to rewards/epoch_<k>.csv
@@ -61,7 +77,7 @@ struct TrainConfig {
 
   nn::NormaliserConfig normaliser;
   rl::DdpgConfig ddpg;
-  gail::DiscriminatorConfig discriminator;
+  gail::DiscriminatorConfig discriminator = GoalGailDiscriminator();
   scm::ScmConfig scm;
 
   // Throws Error naming the key and the expected value.
@@ -71,6 +87,7 @@ struct TrainConfig {
   static TrainConfig FromJson(const Json& j);
   Method GetMethod() const { return ParseMethod(method); }
   bool UsesDemos() const { return GetMethod() != Method::kHer; }
+  bool PolicyOnMotivatorOnly() const { return policy_input == "motivator"; }
 };
 
 // Applies "a.b=value" (value parsed as JSON, else taken as a string) to a config JSON object.

@@ -241,7 +241,7 @@ struct Trainer::Impl {
     row["cf/err_random"] = q.random;
   }
 
-  void RunEpoch(ProgressLine& progress, long cycles_before) {
+  void RunEpoch(ProgressLine* progress, long cycles_before) {
     ExplorationPolicy explorer(agent->Policy(), config.noise_eps, config.random_eps, explore_rng);
     const auto start = std::chrono::steady_clock::now();
     double update_s = 0.0;
@@ -270,7 +270,7 @@ struct Trainer::Impl {
       std::snprintf(extra, sizeof(extra), "epoch %d/%d  env steps %ld  %.0f updates/s  success %s",
                     epoch, config.epochs, env_steps, ups,
                     rows.empty() ? "-" : FormatRate(rows.back().at("test/success_rate")).c_str());
-      progress.Update(cycles_before + cycle + 1, extra);
+      if (progress) progress->Update(cycles_before + cycle + 1, extra);
     }
     Metrics row;
     for (const auto& [key, sum] : sums) row[key] = sum.first / sum.second;
@@ -331,10 +331,10 @@ std::unique_ptr<Trainer> Trainer::Resume(const fs::path& run_dir) {
 void Trainer::Train(int stop_after, bool quiet) {
   Impl& t = *impl_;
   const int last = stop_after > 0 ? std::min(t.config.epochs, t.epoch + stop_after) : t.config.epochs;
-  ProgressLine progress("cycle", static_cast<long>(last - t.epoch) * t.config.cycles, quiet ? 1e9 : 2.0);
+  ProgressLine progress("cycle", static_cast<long>(last - t.epoch) * t.config.cycles);
   const int first = t.epoch;
   while (t.epoch < last) {
-    t.RunEpoch(progress, static_cast<long>(t.epoch - first) * t.config.cycles);
+    t.RunEpoch(quiet ? nullptr : &progress, static_cast<long>(t.epoch - first) * t.config.cycles);
   }
   if (!quiet) progress.Finish();
 }
