@@ -19,7 +19,7 @@ struct Result {
   std::string output;  // stdout and stderr together
 };
 
-Result Run(const std::string& args) {
+Result RunCli(const std::string& args) {
   const std::string command = std::string(CFGAIL_BINARY) + " " + args + " 2>&1";
   FILE* pipe = popen(command.c_str(), "r");
   std::string output;
@@ -36,30 +36,30 @@ fs::path Fresh(const std::string& name) {
 }
 
 void ExpectFailure(const std::string& args, const std::string& mention) {
-  const Result r = Run(args);
+  const Result r = RunCli(args);
   EXPECT_NE(r.exit_code, 0) << args;
   EXPECT_NE(r.output.find(mention), std::string::npos) << args << "\n" << r.output;
 }
 
 TEST(CliTest, HelpListsEverySubcommand) {
-  const Result r = Run("--help");
+  const Result r = RunCli("--help");
   EXPECT_EQ(r.exit_code, 0);
   for (const char* sub : {"demos", "inspect", "train", "eval", "bench"}) {
     EXPECT_NE(r.output.find(sub), std::string::npos) << sub;
-    EXPECT_EQ(Run(std::string(sub) + " --help").exit_code, 0) << sub;
+    EXPECT_EQ(RunCli(std::string(sub) + " --help").exit_code, 0) << sub;
   }
 }
 
 TEST(CliTest, DemosThenInspect) {
   const fs::path out = Fresh("demos");
-  const Result r = Run("demos --env FetchReach --episodes 3 --seed 4 --out " + out.string() + " --json");
+  const Result r = RunCli("demos --env FetchReach --episodes 3 --seed 4 --out " + out.string() + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string json_line = r.output.substr(r.output.rfind('{'));
   const Json summary = Json::parse(json_line);
   EXPECT_EQ(summary["episodes"], 3);
   EXPECT_EQ(summary["steps"], 150);
   EXPECT_DOUBLE_EQ(summary["success_rate"].get<double>(), 1.0);
-  const Result inspect = Run("inspect " + out.string() + " --json");
+  const Result inspect = RunCli("inspect " + out.string() + " --json");
   ASSERT_EQ(inspect.exit_code, 0) << inspect.output;
   EXPECT_EQ(Json::parse(inspect.output)["env"], "FetchReach");
   ExpectFailure("inspect " + out.string() + " --env FetchPush", "FetchPush");
@@ -86,15 +86,15 @@ TEST(CliTest, TrainResumeEval) {
   const std::string small =
       "--set cycles=2 --set updates_per_cycle=2 --set batch_size=16 --set test_episodes=2 "
       "--set num_demos=2 --set scm.pretrain_iterations=2 --set reward_samples=8 --quiet";
-  Result r = Run("train --env FetchReach --method cf-goalgail --epochs 2 --stop-after 1 --run " +
+  Result r = RunCli("train --env FetchReach --method cf-goalgail --epochs 2 --stop-after 1 --run " +
                  run.string() + " " + small);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("epochs done:   1/2"), std::string::npos) << r.output;
   ExpectFailure("train --env FetchReach --run " + run.string(), "already holds a run");
-  r = Run("train --resume " + run.string() + " --quiet");
+  r = RunCli("train --resume " + run.string() + " --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("epochs done:   2/2"), std::string::npos) << r.output;
-  r = Run("eval " + run.string() + " --episodes 2 --json");
+  r = RunCli("eval " + run.string() + " --episodes 2 --json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(Json::parse(r.output.substr(r.output.rfind('{')))["epoch"], 2);
 }
