@@ -1,5 +1,6 @@
 // `cfgail train` starts or resumes a run of any method; `cfgail eval` scores a run's checkpoint.
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
@@ -41,6 +42,18 @@ train::TrainConfig ResolveConfig(const TrainArgs& args, const CLI::App& cmd) {
   train::TrainConfig config = train::TrainConfig::FromJson(j);
   config.Validate();
   return config;
+}
+
+// curve.png of the run's test success, drawn by the project's plot script; empty when it fails
+std::string PlotCurve(const std::filesystem::path& run_dir, const std::string& label) {
+  const std::filesystem::path script =
+      std::filesystem::path(CFGAIL_SOURCE_DIR) / "experiments" / "plot_curves.py";
+  const std::filesystem::path png = run_dir / "curve.png";
+  if (!std::filesystem::exists(script)) return "";
+  const std::string command = std::string(CFGAIL_PYTHON) + " " + script.string() + " --out '" +
+                              png.string() + "' --title '" + label + "' '" + label + "=" +
+                              run_dir.string() + "' > /dev/null 2>&1";
+  return std::system(command.c_str()) == 0 ? png.string() : "";
 }
 
 }  // namespace
@@ -89,10 +102,13 @@ void AddTrainCommand(CLI::App& app) {
       trainer = train::Trainer::Create(config, run_dir, "cfgail train");
     }
     trainer->Train(args->stop_after, args->quiet);
-    std::printf("run directory: %s\nprogress:      %s\nepochs done:   %d/%d\n"
+    const std::string curve = PlotCurve(
+        run_dir, trainer->Config().method + " on " + trainer->Config().env);
+    std::printf("run directory: %s\nprogress:      %s\ncurve:         %s\nepochs done:   %d/%d\n"
                 "test success:  %.2f (last epoch)\n",
-                run_dir.c_str(), (run_dir / "progress.csv").c_str(), trainer->EpochsDone(),
-                trainer->Config().epochs, trainer->LastTestSuccess());
+                run_dir.c_str(), (run_dir / "progress.csv").c_str(),
+                curve.empty() ? "(not drawn: needs python3-matplotlib)" : curve.c_str(),
+                trainer->EpochsDone(), trainer->Config().epochs, trainer->LastTestSuccess());
   });
 }
 

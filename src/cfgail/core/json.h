@@ -18,6 +18,10 @@ Json ReadJsonFile(const std::filesystem::path& path);
 // Writes `value` (indented) atomically.
 void WriteJsonFile(const std::filesystem::path& path, const Json& value);
 
+// `defaults` overwritten by the keys of `j`; a key that `defaults` lacks is an Error naming it
+// and the known keys (config files: a typo must not fall back to a default silently).
+Json MergeKnownKeys(const Json& defaults, const Json& j, const std::string& where);
+
 // value[key] as T; throws Error "<where>: key '<key>' missing" or "... expected <type>".
 template <typename T>
 T JsonGet(const Json& value, const std::string& key, const std::string& where) {

@@ -13,22 +13,6 @@ namespace {
 
 const char* const kWhere = "discriminator config";
 
-// `defaults` overwritten by the keys of `j`; a key that `defaults` lacks is an Error naming it
-Json MergeKnownKeys(const Json& defaults, const Json& j, const std::string& where) {
-  if (!j.is_object()) throw Error(std::string(where) + ": expected a JSON object");
-  Json merged = defaults;
-  for (const auto& [key, value] : j.items()) {
-    if (!defaults.contains(key)) {
-      std::string known;
-      for (const auto& [name, unused] : defaults.items())
-        known += (known.empty() ? "" : ", ") + name;
-      throw Error(where + ": unknown key '" + key + "' (expected one of " + known + ")");
-    }
-    merged[key] = value;
-  }
-  return merged;
-}
-
 }  // namespace
 
 void DiscriminatorConfig::Validate() const {

@@ -155,12 +155,8 @@ TrainConfig TrainConfig::FromJson(const Json& j) {
   }
   // nested configs: given keys over this config's defaults
   auto nested = [&j](const char* key, const Json& defaults) {
-    Json merged = defaults;
-    if (j.contains(key)) {
-      if (!j.at(key).is_object()) throw Error(std::string(kWhere) + ": '" + key + "' must be an object");
-      for (const auto& item : j.at(key).items()) merged[item.key()] = item.value();
-    }
-    return merged;
+    return j.contains(key) ? MergeKnownKeys(defaults, j.at(key), std::string(kWhere) + "." + key)
+                           : defaults;
   };
   c.ddpg = rl::DdpgConfig::FromJson(nested("ddpg", c.ddpg.ToJson()));
   c.discriminator = gail::DiscriminatorConfig::FromJson(nested("discriminator", c.discriminator.ToJson()));

@@ -14,6 +14,7 @@
 #include "cfgail/data/minari_dataset.h"
 #include "cfgail/env/goal_env.h"
 #include "cfgail/expert/policy.h"
+#include "cfgail/nn/mlp.h"
 #include "cfgail/rl/replay_buffer.h"
 #include "cfgail/train/agent.h"
 #include "cfgail/train/rollout.h"
@@ -107,7 +108,7 @@ struct Trainer::Impl {
         norm_rng(SplitSeed(c.seed, kNormaliser)),
         log_rng(SplitSeed(c.seed, kLogging)) {
     config.Validate();
-    torch::set_num_threads(config.threads);
+    nn::SetNumThreads(config.threads);  // LibTorch's and OpenBLAS's own pool
     torch::manual_seed(SplitSeed(config.seed, kTorchSeed));
     env = env::MakeEnv(config.env);
     expert = expert::MakeExpert(*env);
