@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Copies what a finished (or interrupted) run directory holds for results/ into DEST: the resolved
+# config, run.json (command, commit), progress.csv, the reward CSVs and eval.json; never the
+# checkpoint, buffers or demos. Usage: experiments/collect_run.sh RUN_DIR DEST_DIR
+set -euo pipefail
+run=${1:?usage: collect_run.sh RUN_DIR DEST_DIR}
+dest=${2:?usage: collect_run.sh RUN_DIR DEST_DIR}
+[ -f "$run/config.json" ] || { echo "collect_run.sh: $run is not a cfgail run (no config.json)" >&2; exit 1; }
+mkdir -p "$dest"
+for f in config.json run.json progress.csv eval.json curve.png; do
+  [ -f "$run/$f" ] && cp "$run/$f" "$dest/"
+done
+if [ -d "$run/rewards" ]; then
+  mkdir -p "$dest/rewards" && cp "$run"/rewards/*.csv "$dest/rewards/" 2>/dev/null || true
+fi
+echo "$dest: $(($(wc -l < "$dest/progress.csv") - 1)) epochs"
