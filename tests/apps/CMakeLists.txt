@@ -1,3 +1,7 @@
 cfgail_test(cli_test LABEL unit SOURCES cli_test.cc DEPS cfgail_core TIMEOUT 600)
 target_compile_definitions(cli_test PRIVATE CFGAIL_BINARY="$<TARGET_FILE:cfgail>")
 add_dependencies(cli_test cfgail)
+add_test(NAME SweepTest.RunsSkipsAndShares
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh ${CFGAIL_PYTHON} ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:cfgail>)
+set_tests_properties(SweepTest.RunsSkipsAndShares PROPERTIES LABELS unit TIMEOUT 300)

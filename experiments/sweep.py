@@ -1,0 +1,90 @@
+#!/usr/bin/python3
+"""Runs every training run of a figure config, `jobs` processes at a time, resumably.
+
+    sweep.py experiments/fig4.json [--jobs 2] [--cfgail build/apps/cfgail/cfgail] [--dry-run]
+
+A config lists "tasks", "methods", "num_demos" (counts), "seeds", "epochs", an optional "set"
+({key: value} passed as --set key=value to every run) and "root" (where run dirs go). Each
+(task, count, seed) gets its demos recorded once under <root>/demos/ and shared by all methods,
+so both methods see the same demonstrations. A finished run is skipped, an interrupted one is
+resumed from its checkpoint, so the sweep can be stopped and started again at any time.
+"""
+import argparse
+import csv
+import itertools
+import json
+import os
+import subprocess
+import sys
+from concurrent.futures import ThreadPoolExecutor
+
+
+def epochs_done(run_dir):
+    """Finished epochs of a run (rows of progress.csv), 0 when there are none."""
+    try:
+        with open(os.path.join(run_dir, "progress.csv"), newline="") as f:
+            return sum(1 for _ in csv.DictReader(f))
+    except OSError:
+        return 0
+
+
+def run(command, log_path, dry_run):
+    """Runs one command with its output in log_path; returns its exit code."""
+    print(" ".join(command), flush=True)
+    if dry_run:
+        return 0
+    with open(log_path, "a") as log:
+        return subprocess.call(command, stdout=log, stderr=subprocess.STDOUT)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("config", help="figure config JSON")
+    parser.add_argument("--jobs", type=int, default=2, help="training processes at once")
+    parser.add_argument("--cfgail", default="build/apps/cfgail/cfgail", help="the cfgail binary")
+    parser.add_argument("--dry-run", action="store_true", help="print the commands only")
+    args = parser.parse_args()
+    try:
+        with open(args.config) as f:
+            cfg = json.load(f)
+        tasks, methods, counts, seeds = (cfg[k] for k in ("tasks", "methods", "num_demos", "seeds"))
+        epochs, root = int(cfg["epochs"]), cfg["root"]
+    except (OSError, ValueError, KeyError) as e:
+        sys.exit(f"sweep: {args.config}: {e}")
+    if args.jobs < 1:
+        sys.exit("sweep: --jobs must be positive")
+    overrides = [f"--set={k}={json.dumps(v)}" for k, v in cfg.get("set", {}).items()]
+
+    # demos once per (task, count, seed), shared by every method
+    for task, count, seed in itertools.product(tasks, counts, seeds):
+        demos = os.path.join(root, "demos", f"{task}-{count}-s{seed}")
+        if not os.path.exists(os.path.join(demos, "data", "main_data.hdf5")):
+            os.makedirs(os.path.dirname(demos), exist_ok=True)
+            cmd = [args.cfgail, "demos", "--env", task, "--episodes", str(count), "--seed",
+                   str(seed), "--out", demos]
+            if run(cmd, demos + ".log", args.dry_run) != 0:
+                sys.exit(f"sweep: recording {demos} failed (see {demos}.log)")
+
+    # every run: skip when finished, resume when started, else start
+    jobs = []
+    for task, method, count, seed in itertools.product(tasks, methods, counts, seeds):
+        run_dir = os.path.join(root, f"{task}-{method}-{count}demos-s{seed}")
+        if epochs_done(run_dir) >= epochs:
+            print(f"done     {run_dir}")
+            continue
+        if os.path.exists(os.path.join(run_dir, "config.json")):
+            cmd = [args.cfgail, "train", "--resume", run_dir]
+        else:
+            demos = os.path.join(root, "demos", f"{task}-{count}-s{seed}")
+            cmd = [args.cfgail, "train", "--env", task, "--method", method, "--seed", str(seed),
+                   "--epochs", str(epochs), "--demos", demos, "--run", run_dir] + overrides
+        jobs.append((cmd, run_dir + ".log"))
+    with ThreadPoolExecutor(max_workers=args.jobs) as pool:
+        codes = list(pool.map(lambda j: run(j[0], j[1], args.dry_run), jobs))
+    failed = [j[1] for j, c in zip(jobs, codes) if c != 0]
+    if failed:
+        sys.exit("sweep: failed runs, see " + ", ".join(failed))
+
+
+if __name__ == "__main__":
+    main()
