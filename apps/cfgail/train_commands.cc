@@ -70,7 +70,8 @@ void AddTrainCommand(CLI::App& app) {
                   "her (DDPG+HER, env reward), goalgail (D reward, Ding et al. 2019), "
                   "cf-goalgail (the paper: SCM counterfactuals, policy on the motivator)")
       ->capture_default_str();
-  cmd->add_option("--epochs", args->epochs, "Epochs of 50 cycles (default 50)");
+  cmd->add_option("--epochs", args->epochs,
+                  "Epochs of 50 cycles (default 50); with --resume, extends a run to this many");
   cmd->add_option("--seed", args->seed, "The one seed of every RNG (env, exploration, torch)");
   cmd->add_option("--threads", args->threads, "LibTorch threads (default 1)");
   cmd->add_option("--run", args->run, "Run directory (default runs/<env>-<method>-s<seed>)");
@@ -88,7 +89,7 @@ void AddTrainCommand(CLI::App& app) {
     std::filesystem::path run_dir;
     if (!args->resume.empty()) {
       run_dir = args->resume;
-      trainer = train::Trainer::Resume(run_dir);
+      trainer = train::Trainer::Resume(run_dir, cmd->count("--epochs") ? args->epochs : 0);
       std::fprintf(stderr, "resuming %s at epoch %d of %d\n", run_dir.c_str(),
                    trainer->EpochsDone(), trainer->Config().epochs);
     } else {

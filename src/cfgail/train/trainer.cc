@@ -315,17 +315,19 @@ std::unique_ptr<Trainer> Trainer::Create(const TrainConfig& config, const fs::pa
   return std::unique_ptr<Trainer>(new Trainer(std::move(impl)));
 }
 
-std::unique_ptr<Trainer> Trainer::Resume(const fs::path& run_dir) {
+std::unique_ptr<Trainer> Trainer::Resume(const fs::path& run_dir, int epochs) {
   if (!fs::exists(run_dir / "config.json")) {
     throw Error(run_dir.string() + ": not a cfgail run (no config.json)");
   }
-  const TrainConfig config = TrainConfig::FromJson(ReadJsonFile(run_dir / "config.json"));
+  TrainConfig config = TrainConfig::FromJson(ReadJsonFile(run_dir / "config.json"));
+  if (epochs > 0) config.epochs = std::max(config.epochs, epochs);
   auto impl = std::make_unique<Impl>(config, run_dir);
   if (config.UsesDemos()) {
     impl->demos = data::ReadDataset(impl->DemosDir(), config.env).episodes;
     impl->LoadExpertBuffer(false);
   }
   impl->LoadCheckpoint();
+  if (epochs > 0) WriteJsonFile(run_dir / "config.json", impl->config.ToJson());
   return std::unique_ptr<Trainer>(new Trainer(std::move(impl)));
 }
 

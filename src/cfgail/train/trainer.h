@@ -22,7 +22,9 @@ class Trainer {
                                          const std::string& command = "");
   // Continues the run in `run_dir` from its last checkpoint; throws Error when `run_dir` is not
   // a run or its checkpoint is corrupt or does not match its config.
-  static std::unique_ptr<Trainer> Resume(const std::filesystem::path& run_dir);
+  // With epochs > 0 the run's budget becomes `epochs` (at least the epochs done), written back to
+  // config.json: a finished run can be extended.
+  static std::unique_ptr<Trainer> Resume(const std::filesystem::path& run_dir, int epochs = 0);
   ~Trainer();
 
   // Trains until the config's epochs are done; with stop_after > 0, stops after that many epochs
