@@ -94,9 +94,13 @@ TEST(CliTest, TrainResumeEval) {
   r = RunCli("train --resume " + run.string() + " --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("epochs done:   2/2"), std::string::npos) << r.output;
+  // a finished run can be extended
+  r = RunCli("train --resume " + run.string() + " --epochs 3 --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("epochs done:   3/3"), std::string::npos) << r.output;
   r = RunCli("eval " + run.string() + " --episodes 2 --json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(Json::parse(r.output.substr(r.output.rfind('{')))["epoch"], 2);
+  EXPECT_EQ(Json::parse(r.output.substr(r.output.rfind('{')))["epoch"], 3);
 }
 
 }  // namespace
