@@ -56,7 +56,7 @@ def main():
         steps, mean, std = group_curve(runs.split(","), args.column)
         ax.plot(steps, mean, label=f"{label} (n={len(runs.split(','))})")
         ax.fill_between(steps, mean - std, mean + std, alpha=0.25)
-        rows += [(label, int(s), m, d) for s, m, d in zip(steps, mean, std)]
+        rows += [(label, int(s), round(m, 6), round(d, 6)) for s, m, d in zip(steps, mean, std)]
     ax.set_xlabel("env steps")
     ax.set_ylabel(args.column)
     ax.set_title(args.title)

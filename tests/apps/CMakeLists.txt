@@ -5,3 +5,6 @@ add_test(NAME SweepTest.RunsSkipsAndShares
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh ${CFGAIL_PYTHON} ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE:cfgail>)
 set_tests_properties(SweepTest.RunsSkipsAndShares PROPERTIES LABELS unit TIMEOUT 300)
+add_test(NAME FiguresTest.TableAndCurvesFromRunDirs
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/figures_test.sh ${CFGAIL_PYTHON} ${PROJECT_SOURCE_DIR})
+set_tests_properties(FiguresTest.TableAndCurvesFromRunDirs PROPERTIES LABELS unit TIMEOUT 120)
