@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # Collects the FetchPush runs of runs/push-<method>-s<seed> into results/<method>/ and draws the
-# comparison: results/push_curves.png (+ .csv), results/push_cf_quality.png and results/PUSH.md.
+# comparison (p-values against goalgail, the first group): results/push_curves.png (+ .csv), results/push_cf_quality.png and results/PUSH.md.
 # Usage: experiments/push_results.sh [CFGAIL_BINARY]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cfgail=${1:-build/apps/cfgail/cfgail}
 py=/usr/bin/python3
 groups=()
-for method in her goalgail cf-goalgail; do
+for method in goalgail cf-goalgail her; do
   runs=()
   for run in runs/push-$method-s*; do
     [ -f "$run/progress.csv" ] || continue
