@@ -41,21 +41,6 @@ void Append(rl::TransitionBatch& a, const rl::TransitionBatch& b) {
   a.size += b.size;
 }
 
-// running means of named metrics over a cycle
-struct MeanOf {
-  Metrics sums;
-  std::map<std::string, int> counts;
-  void Add(const std::string& key, double value) {
-    sums[key] += value;
-    counts[key] += 1;
-  }
-  Metrics Means() const {
-    Metrics out;
-    for (const auto& [key, sum] : sums) out[key] = sum / counts.at(key);
-    return out;
-  }
-};
-
 std::vector<float> ToVector(const torch::Tensor& t) {
   const torch::Tensor c = t.contiguous().to(torch::kFloat32);
   return std::vector<float>(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
@@ -154,13 +139,15 @@ struct Agent::Impl : expert::Policy {
   struct CfGoals {
     torch::Tensor normalised;  // [N, goal]
     torch::Tensor index;       // [N] row of src each g' belongs to
+    std::vector<int64_t> rows; // the same rows as plain ints
     std::vector<float> raw;    // [N * goal]
   };
   CfGoals CounterfactualGoals(const Rows& src, Rng& rng) {
     const int count = std::max(1, static_cast<int>(std::lround(config.cf_per_sample * src.n)));
     CfGoals out;
     out.raw.resize(static_cast<size_t>(count) * dims.goal);
-    std::vector<int64_t> index(count);
+    std::vector<int64_t>& index = out.rows;
+    index.resize(count);
     for (int i = 0; i < count; ++i) {
       index[i] = i % src.n;
       for (int k = 0; k < dims.goal; ++k) {
@@ -198,6 +185,21 @@ struct Agent::Impl : expert::Policy {
   std::string Name() const override { return "cfgail-" + config.method; }
 };
 
+void MetricMeans::Add(const std::string& key, double value) {
+  sums_[key].first += value;
+  sums_[key].second += 1;
+}
+
+void MetricMeans::Add(const Metrics& metrics) {
+  for (const auto& [key, value] : metrics) Add(key, value);
+}
+
+Metrics MetricMeans::Means() const {
+  Metrics out;
+  for (const auto& [key, sum] : sums_) out[key] = sum.first / sum.second;
+  return out;
+}
+
 Agent::Agent(const TrainConfig& config, AgentDims dims, rl::RewardFn env_reward)
     : impl_(std::make_unique<Impl>(config, dims, std::move(env_reward))) {}
 
@@ -222,7 +224,7 @@ void Agent::UpdateNormalisers(const data::Episode& episode, Rng& rng) {
 }
 
 Metrics Agent::PretrainScm(rl::ReplayBuffer& expert) {
-  MeanOf mean;
+  MetricMeans mean;
   if (!impl_->scm) return {};
   for (int k = 0; k < impl_->config.scm.pretrain_iterations; ++k) {
     const Rows e = impl_->Normalise(
@@ -238,7 +240,7 @@ Metrics Agent::PretrainScm(rl::ReplayBuffer& expert) {
 Metrics Agent::TrainCycle(rl::ReplayBuffer& policy, rl::ReplayBuffer* expert, Rng& rng) {
   Impl& a = *impl_;
   const TrainConfig& c = a.config;
-  MeanOf mean;
+  MetricMeans mean;
   if (a.method != Method::kHer && expert == nullptr) {
     throw Error("method " + c.method + " needs expert demonstrations");
   }
@@ -360,7 +362,7 @@ CounterfactualQuality Agent::MeasureCounterfactuals(
   CounterfactualQuality q;
   q.rows = n;
   for (int i = 0; i < n; ++i) {
-    const int row = static_cast<int>(goals.index[i].template item<int64_t>());
+    const int row = static_cast<int>(goals.rows[i]);
     env::GoalObservation obs;
     obs.observation.assign(b.obs.begin() + row * a.dims.obs, b.obs.begin() + (row + 1) * a.dims.obs);
     obs.achieved_goal.assign(b.achieved.begin() + row * a.dims.goal,

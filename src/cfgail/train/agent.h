@@ -29,6 +29,17 @@ struct AgentDims {
 // Named scalar metrics of one step, e.g. {"losses/critic", 0.12}.
 using Metrics = std::map<std::string, double>;
 
+// Running means of named metrics (over a cycle, an epoch).
+class MetricMeans {
+ public:
+  void Add(const std::string& key, double value);
+  void Add(const Metrics& metrics);
+  Metrics Means() const;
+
+ private:
+  std::map<std::string, std::pair<double, int>> sums_;  // key -> (sum, count)
+};
+
 // D on one batch: values of D in [0, 1] per row.
 struct RewardSamples {
   std::vector<float> expert, policy, counterfactual;  // [rows]

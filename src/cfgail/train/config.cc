@@ -107,16 +107,10 @@ Json TrainConfig::ToJson() const {
               {"scm", scm.ToJson()}};
 }
 
-TrainConfig TrainConfig::FromJson(const Json& j) {
-  if (!j.is_object()) throw Error(std::string(kWhere) + ": expected a JSON object");
+TrainConfig TrainConfig::FromJson(const Json& config) {
   TrainConfig c;
   // unknown keys are errors: a typo must not silently fall back to a default
-  const Json known = c.ToJson();
-  for (const auto& item : j.items()) {
-    if (!known.contains(item.key())) {
-      throw Error(std::string(kWhere) + ": unknown key '" + item.key() + "'");
-    }
-  }
+  const Json j = MergeKnownKeys(c.ToJson(), config, kWhere);
   Read(j, "env", c.env);
   Read(j, "method", c.method);
   Read(j, "seed", c.seed);
@@ -142,22 +136,16 @@ TrainConfig TrainConfig::FromJson(const Json& j) {
   Read(j, "policy_input", c.policy_input);
   Read(j, "reward_samples", c.reward_samples);
   Read(j, "trajectory_epochs", c.trajectory_epochs);
-  if (j.contains("normaliser")) {
-    const Json& n = j.at("normaliser");
-    for (const auto& item : n.items()) {
-      if (!known.at("normaliser").contains(item.key())) {
-        throw Error(std::string(kWhere) + ": unknown key 'normaliser." + item.key() + "'");
-      }
-    }
-    Read(n, "eps", c.normaliser.eps);
-    Read(n, "clip_raw", c.normaliser.clip_raw);
-    Read(n, "clip_range", c.normaliser.clip_range);
-  }
   // nested configs: given keys over this config's defaults
-  auto nested = [&j](const char* key, const Json& defaults) {
-    return j.contains(key) ? MergeKnownKeys(defaults, j.at(key), std::string(kWhere) + "." + key)
-                           : defaults;
+  auto nested = [&config](const char* key, const Json& defaults) {
+    return config.contains(key)
+               ? MergeKnownKeys(defaults, config.at(key), std::string(kWhere) + "." + key)
+               : defaults;
   };
+  const Json n = nested("normaliser", c.ToJson().at("normaliser"));
+  Read(n, "eps", c.normaliser.eps);
+  Read(n, "clip_raw", c.normaliser.clip_raw);
+  Read(n, "clip_range", c.normaliser.clip_range);
   c.ddpg = rl::DdpgConfig::FromJson(nested("ddpg", c.ddpg.ToJson()));
   c.discriminator = gail::DiscriminatorConfig::FromJson(nested("discriminator", c.discriminator.ToJson()));
   c.scm = scm::ScmConfig::FromJson(nested("scm", c.scm.ToJson()));

@@ -247,7 +247,7 @@ struct Trainer::Impl {
     const auto start = std::chrono::steady_clock::now();
     double update_s = 0.0;
     int train_successes = 0;
-    std::map<std::string, std::pair<double, int>> sums;
+    MetricMeans means;
     ++epoch;
     for (int cycle = 0; cycle < config.cycles; ++cycle) {
       // interaction with the environment (Algorithm 1), then the cycle's updates
@@ -260,10 +260,7 @@ struct Trainer::Impl {
         train_successes += e.FinalSuccess();
       }
       const auto update_start = std::chrono::steady_clock::now();
-      for (const auto& [key, value] : agent->TrainCycle(*buffer, expert_buffer.get(), cf_rng)) {
-        sums[key].first += value;
-        sums[key].second += 1;
-      }
+      means.Add(agent->TrainCycle(*buffer, expert_buffer.get(), cf_rng));
       update_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - update_start)
                       .count();
       const double ups = (cycle + 1) * config.updates_per_cycle / std::max(update_s, 1e-9);
@@ -273,8 +270,7 @@ struct Trainer::Impl {
                     rows.empty() ? "-" : FormatRate(rows.back().at("test/success_rate")).c_str());
       if (progress) progress->Update(cycles_before + cycle + 1, extra);
     }
-    Metrics row;
-    for (const auto& [key, sum] : sums) row[key] = sum.first / sum.second;
+    Metrics row = means.Means();
     row["epoch"] = epoch;
     row["episodes"] = static_cast<double>(episodes);
     row["env_steps"] = static_cast<double>(env_steps);
