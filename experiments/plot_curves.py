@@ -39,6 +39,45 @@ def group_curve(runs, column):
     return steps, values.mean(axis=0), values.std(axis=0)
 
 
+def parse_groups(specs, tool):
+    """LABEL=RUN[,RUN...] strings -> [(label, [run, ...])], exiting with a message on a bad one."""
+    groups = []
+    for spec in specs:
+        label, _, runs = spec.partition("=")
+        if not runs:
+            sys.exit(f"{tool}: '{spec}': expected LABEL=RUN[,RUN...]")
+        groups.append((label, runs.split(",")))
+    return groups
+
+
+def plot_groups(ax, groups, column):
+    """Draws each (label, runs) group's mean line and std band of `column` on ax; returns the
+    plotted rows (label, env_steps, mean, std)."""
+    rows = []
+    for label, runs in groups:
+        steps, mean, std = group_curve(runs, column)
+        ax.plot(steps, mean, label=f"{label} (n={len(runs)})")
+        ax.fill_between(steps, mean - std, mean + std, alpha=0.25)
+        rows += [(label, int(s), round(m, 6), round(d, 6)) for s, m, d in zip(steps, mean, std)]
+    ax.set_xlabel("env steps")
+    ax.set_ylabel(column)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="best")
+    return rows
+
+
+def save_figure(fig, out, header, rows):
+    """Writes fig to the PNG `out` (no timestamp, so reruns give the same bytes) and rows to
+    <out without .png>.csv under header."""
+    fig.tight_layout()
+    fig.savefig(out, dpi=120, metadata={"Software": None})
+    plt.close(fig)
+    with open(out.rsplit(".", 1)[0] + ".csv", "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(header)
+        writer.writerows(rows)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", required=True, help="PNG file to write")
@@ -46,28 +85,10 @@ def main():
     parser.add_argument("--column", default="test/success_rate", help="progress.csv column")
     parser.add_argument("groups", nargs="+", help="LABEL=RUN[,RUN...]")
     args = parser.parse_args()
-
     fig, ax = plt.subplots(figsize=(6, 4))
-    rows = []
-    for group in args.groups:
-        label, _, runs = group.partition("=")
-        if not runs:
-            sys.exit(f"plot_curves: '{group}': expected LABEL=RUN[,RUN...]")
-        steps, mean, std = group_curve(runs.split(","), args.column)
-        ax.plot(steps, mean, label=f"{label} (n={len(runs.split(','))})")
-        ax.fill_between(steps, mean - std, mean + std, alpha=0.25)
-        rows += [(label, int(s), round(m, 6), round(d, 6)) for s, m, d in zip(steps, mean, std)]
-    ax.set_xlabel("env steps")
-    ax.set_ylabel(args.column)
+    rows = plot_groups(ax, parse_groups(args.groups, "plot_curves"), args.column)
     ax.set_title(args.title)
-    ax.grid(alpha=0.3)
-    ax.legend(loc="best")
-    fig.tight_layout()
-    fig.savefig(args.out, dpi=120, metadata={"Software": None})
-    with open(args.out.rsplit(".", 1)[0] + ".csv", "w", newline="") as f:
-        writer = csv.writer(f)
-        writer.writerow(["group", "env_steps", "mean", "std"])
-        writer.writerows(rows)
+    save_figure(fig, args.out, ["group", "env_steps", "mean", "std"], rows)
 
 
 if __name__ == "__main__":

@@ -2,28 +2,61 @@
 """A markdown table of groups of cfgail runs: per group the final test success (mean +- std over
 runs), the mean over epochs (area under the success curve), the env steps at which the mean curve
 first reaches 0.5 and 0.9, wall time per run, and a Welch t-test p-value of each group's final
-success against the first group's.
+success against the first group's; where every run has an eval.json of its last epoch (`cfgail
+eval`), also the evaluated success and its p-value.
 
     summarise.py LABEL=RUN[,RUN...] ... [--out SUMMARY.md]
 """
 import argparse
+import json
 import math
+import os
 import sys
 
-from plot_curves import read_progress
+from plot_curves import parse_groups, read_progress
+
+
+def incomplete_beta(x, a, b):
+    """The regularised incomplete beta function I_x(a, b) (continued fraction, modified Lentz)."""
+    if x <= 0.0 or x >= 1.0:
+        return min(max(x, 0.0), 1.0)
+    if x > (a + 1.0) / (a + b + 2.0):
+        return 1.0 - incomplete_beta(1.0 - x, b, a)
+    front = math.exp(math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b) +
+                     a * math.log(x) + b * math.log1p(-x)) / a
+    tiny = 1e-300
+    f, c, d = 1.0, 1.0, 0.0
+    for i in range(400):
+        m = i // 2
+        if i == 0:
+            numerator = 1.0
+        elif i % 2 == 0:
+            numerator = m * (b - m) * x / ((a + 2 * m - 1) * (a + 2 * m))
+        else:
+            numerator = -(a + m) * (a + b + m) * x / ((a + 2 * m) * (a + 2 * m + 1))
+        d = 1.0 + numerator * d
+        d = 1.0 / (d if abs(d) > tiny else tiny)
+        c = 1.0 + numerator / c
+        c = c if abs(c) > tiny else tiny
+        f *= c * d
+        if abs(1.0 - c * d) < 1e-12:
+            break
+    return front * (f - 1.0)
 
 
 def welch_p(a, b):
-    """Two-sided Welch t-test p-value of the means of a and b (normal approximation of t)."""
+    """Two-sided Welch t-test p-value of the means of a and b: Student's t with the
+    Welch-Satterthwaite degrees of freedom."""
     if len(a) < 2 or len(b) < 2:
         return float("nan")
     ma, mb = sum(a) / len(a), sum(b) / len(b)
-    va = sum((x - ma) ** 2 for x in a) / (len(a) - 1)
-    vb = sum((x - mb) ** 2 for x in b) / (len(b) - 1)
-    se = math.sqrt(va / len(a) + vb / len(b))
-    if se == 0:
+    va = sum((x - ma) ** 2 for x in a) / (len(a) - 1) / len(a)
+    vb = sum((x - mb) ** 2 for x in b) / (len(b) - 1) / len(b)
+    if va + vb == 0:
         return 1.0 if ma == mb else 0.0
-    return math.erfc(abs(ma - mb) / se / math.sqrt(2))
+    t = (ma - mb) / math.sqrt(va + vb)
+    df = (va + vb) ** 2 / (va ** 2 / (len(a) - 1) + vb ** 2 / (len(b) - 1))
+    return incomplete_beta(df / (df + t * t), df / 2.0, 0.5)
 
 
 def mean_std(values):
@@ -35,19 +68,33 @@ def first_reach(steps, curve, level):
     return next((f"{int(s):,}" for s, c in zip(steps, curve) if c >= level), "never")
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("groups", nargs="+", help="LABEL=RUN[,RUN...]")
-    parser.add_argument("--out", help="write the table here as well as to stdout")
-    args = parser.parse_args()
+def eval_success(run_dir, epoch):
+    """(success rate, episodes) of <run_dir>/eval.json when it evaluated `epoch`, else None."""
+    try:
+        with open(os.path.join(run_dir, "eval.json")) as f:
+            result = json.load(f)
+    except OSError:
+        return None
+    return (result["success_rate"], result["episodes"]) if result.get("epoch") == epoch else None
+
+
+def p_text(values, first):
+    """Welch p of values vs first as table text; '-' for the first group itself or no data."""
+    if values is None or first is None or values is first:
+        return "-"
+    p = welch_p(values, first)
+    return "-" if math.isnan(p) else f"{p:.3f}"
+
+
+def summary_lines(groups):
+    """The markdown table (a list of lines) of [(label, [run, ...])] groups; p-values are against
+    the first group's final (and evaluated) success."""
     lines = ["| group | runs | epochs | final success | mean success (AUC) | steps to 0.5 | "
-             "steps to 0.9 | wall time per run | p vs first |", "|---" * 9 + "|"]
-    first_final = None
-    for group in args.groups:
-        label, _, runs = group.partition("=")
-        if not runs:
-            sys.exit(f"summarise: '{group}': expected LABEL=RUN[,RUN...]")
-        tables = [read_progress(r) for r in runs.split(",")]
+             "steps to 0.9 | wall time per run | p vs first | evaluated success | p vs first |",
+             "|---" * 11 + "|"]
+    first_final = first_eval = None
+    for label, runs in groups:
+        tables = [read_progress(r) for r in runs]
         epochs = min(len(t) for t in tables)
         if epochs == 0:
             sys.exit(f"summarise: {label}: a run has no finished epoch")
@@ -59,12 +106,29 @@ def main():
         wall = mean_std([t[epochs - 1]["wall_s"] / 60 for t in tables])
         fm, fs = mean_std(final)
         first_final = first_final if first_final is not None else final
-        p = welch_p(final, first_final) if final is not first_final else float("nan")
+        # the last checkpoint's evaluation (more episodes than one epoch's test), when all have it
+        evals = [eval_success(r, len(t)) for r, t in zip(runs, tables)]
+        evaluated, eval_text = None, "-"
+        if all(e is not None for e in evals) and all(len(t) == epochs for t in tables):
+            evaluated = [e[0] for e in evals]
+            em, es = mean_std(evaluated)
+            eval_text = f"{em:.2f} +- {es:.2f} ({min(e[1] for e in evals)} ep.)"
+        if first_eval is None and label == groups[0][0]:
+            first_eval = evaluated
         lines.append(f"| {label} | {len(tables)} | {epochs} | {fm:.2f} +- {fs:.2f} | "
                      f"{auc[0]:.2f} +- {auc[1]:.2f} | {first_reach(steps, curve, 0.5)} | "
                      f"{first_reach(steps, curve, 0.9)} | {wall[0]:.0f} min | "
-                     f"{'-' if math.isnan(p) else f'{p:.3f}'} |")
-    text = "\n".join(lines) + "\n"
+                     f"{p_text(final, first_final)} | {eval_text} | "
+                     f"{p_text(evaluated, first_eval)} |")
+    return lines
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("groups", nargs="+", help="LABEL=RUN[,RUN...]")
+    parser.add_argument("--out", help="write the table here as well as to stdout")
+    args = parser.parse_args()
+    text = "\n".join(summary_lines(parse_groups(args.groups, "summarise"))) + "\n"
     sys.stdout.write(text)
     if args.out:
         with open(args.out, "w") as f:

@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # The figure and summary scripts on a fixture of run dirs: the table's numbers are recomputed
-# from progress.csv, and plotting twice gives the same files.
+# from progress.csv and eval.json, the figure script groups runs by their config and draws every
+# figure, and running either twice gives the same files.
 # Usage: figures_test.sh PYTHON SOURCE_DIR
 set -euo pipefail
 python=$1 src=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-# two runs per group, 3 epochs of 1,000 env steps
+
+# summarise.py: two runs per group, 3 epochs of 1,000 env steps
 fixture() {  # dir, success at epochs 1..3
   mkdir -p "$work/$1"
   { echo "epoch,env_steps,wall_s,test/success_rate"
@@ -17,11 +19,59 @@ fixture b1 0.0 0.2 0.4; fixture b2 0.0 0.0 0.2
 table=$("$python" "$src/experiments/summarise.py" "A=$work/a1,$work/a2" "B=$work/b1,$work/b2")
 echo "$table"
 # A: final 0.9 +- 0.1, AUC mean of (0.4, 0.6) = 0.50 +- 0.10, mean curve 0.1 0.5 0.9
-echo "$table" | grep -q "| A | 2 | 3 | 0.90 +- 0.10 | 0.50 +- 0.10 | 2,000 | 3,000 | 3 min | - |"
-# B: final 0.3 +- 0.1, AUC (0.2, 0.0667) -> 0.13 +- 0.07, never 0.5; Welch p of 0.9 vs 0.3 < 0.05
-echo "$table" | grep -q "| B | 2 | 3 | 0.30 +- 0.10 | 0.13 +- 0.07 | never | never | 3 min | 0.0"
+echo "$table" | grep -q "| A | 2 | 3 | 0.90 +- 0.10 | 0.50 +- 0.10 | 2,000 | 3,000 | 3 min | - | - | - |"
+# B: final 0.3 +- 0.1, AUC (0.2, 0.0667) -> 0.13 +- 0.07, never 0.5; Welch t = 4.243 with
+# 2 degrees of freedom: two-sided p = 0.0513
+echo "$table" | grep -q "| B | 2 | 3 | 0.30 +- 0.10 | 0.13 +- 0.07 | never | never | 3 min | 0.051 | - | - |"
 "$python" "$src/experiments/plot_curves.py" --out "$work/c1.png" "A=$work/a1,$work/a2" "B=$work/b1"
 "$python" "$src/experiments/plot_curves.py" --out "$work/c2.png" "A=$work/a1,$work/a2" "B=$work/b1"
 cmp "$work/c1.png" "$work/c2.png"
 grep -q "^A,2000,0.5,0.1" "$work/c1.csv"
-echo "figures: table and curves reproduced from the fixture"
+
+# figures.py: a results tree of FetchPush runs (goalgail, cf-goalgail, a sigma variant, her, and
+# 5-demo runs for Fig. 7) with reward samples, trajectories and evaluations
+run() {  # dir, method, num_demos, cf_sigma, final success, eval success
+  local d="$work/results/$1"
+  mkdir -p "$d/rewards"
+  echo "{\"env\": \"FetchPush\", \"method\": \"$2\", \"num_demos\": $3, \"cf_sigma\": $4," \
+       "\"cf_source\": \"policy\", \"reward\": \"log-d\"}" > "$d/config.json"
+  { echo "epoch,env_steps,wall_s,test/success_rate,cf/err_cf,cf/err_plain,cf/err_random"
+    echo "1,1000,60,0.1,0.5,0.6,1.2"; echo "2,2000,120,$5,0.4,0.6,1.2"; } > "$d/progress.csv"
+  echo "{\"epoch\": 2, \"episodes\": 100, \"success_rate\": $6}" > "$d/eval.json"
+  for e in 1 2; do
+    { echo "source,d"; echo "expert,0.8"; echo "expert,0.9"; echo "policy,0.2"
+      echo "counterfactual,0.1"; } > "$d/rewards/epoch_$e.csv"
+  done
+  { echo "kind,t,d"; for t in 0 1 2; do echo "expert,$t,0.8"; echo "failure,$t,0.3"; done
+  } > "$d/rewards/trajectories_epoch_2.csv"
+}
+run goalgail/push-s0 goalgail 10 0.05 0.4 0.40; run goalgail/push-s1 goalgail 10 0.05 0.6 0.50
+run cf-goalgail/push-s0 cf-goalgail 10 0.05 0.8 0.70; run cf-goalgail/push-s1 cf-goalgail 10 0.05 1.0 0.80
+run cf-goalgail/push-sigma0.1-s0 cf-goalgail 10 0.1 0.5 0.50
+run her/push-s0 her 10 0.05 0.2 0.10
+run goalgail/push-d5-s0 goalgail 5 0.05 0.3 0.30
+run cf-goalgail/push-d5-s0 cf-goalgail 5 0.05 0.5 0.50
+"$python" "$src/experiments/figures.py" "$work/results"
+summary="$work/results/SUMMARY.md"
+cat "$summary"
+# the 10-demo table: goalgail first; cf-goalgail final 0.9 vs 0.5 (t = 2.828, df 2: p = 0.106),
+# evaluated 0.75 vs 0.45 (t = 4.243, df 2: p = 0.051); the variant and her after them
+grep -q "^## FetchPush, 10 demos" "$summary"
+grep -q "| goalgail | 2 | 2 | 0.50 +- 0.10 | 0.30 +- 0.05 | 2,000 | never | 2 min | - | 0.45 +- 0.05 (100 ep.) | - |" "$summary"
+grep -q "| cf-goalgail | 2 | 2 | 0.90 +- 0.10 | 0.50 +- 0.05 | 2,000 | 2,000 | 2 min | 0.106 | 0.75 +- 0.05 (100 ep.) | 0.051 |" "$summary"
+grep -q "| cf-goalgail sigma=0.1 | 1 |" "$summary"
+grep -q "| her | 1 |" "$summary"
+grep -q "^## FetchPush, 5 demos" "$summary"
+for f in fig4_push fig5_push fig6_push fig7_push cf_quality_push ablation_push; do
+  [ -s "$work/results/figures/$f.png" ] && [ -s "$work/results/figures/$f.csv" ] ||
+    { echo "figures: $f.png/.csv missing" >&2; exit 1; }
+done
+# Fig. 7 points: goalgail 0.3 at 5 demos, 0.5 +- 0.1 at 10
+grep -q "^goalgail,5,0.3,0.0,1" "$work/results/figures/fig7_push.csv"
+grep -q "^goalgail,10,0.5,0.1,2" "$work/results/figures/fig7_push.csv"
+# a second run writes the same bytes
+cp -r "$work/results/figures" "$work/first" && cp "$summary" "$work/first.md"
+"$python" "$src/experiments/figures.py" "$work/results"
+diff -r "$work/first" "$work/results/figures"
+cmp "$work/first.md" "$summary"
+echo "figures: table and figures reproduced from the fixture"

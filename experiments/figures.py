@@ -1,0 +1,301 @@
+#!/usr/bin/python3
+"""All figures and the summary table from a tree of committed cfgail run directories.
+
+    figures.py [RESULTS_DIR] [--out FIGURES_DIR] [--summary SUMMARY.md]
+
+Every folder under RESULTS_DIR (default results/) with a config.json and a progress.csv is a run.
+Runs are grouped by their resolved config: task, number of demos, and a label made of the method
+and the ablation keys that differ from their defaults (cf_sigma, cf_source, reward). It writes,
+per task, into FIGURES_DIR (default RESULTS_DIR/figures), each PNG with a CSV of what it plots:
+  fig4_<task>.png      test success against env steps, the 10-demo groups (paper Fig. 4)
+  fig5_<task>.png      distributions of D on expert, policy and counterfactual data (Fig. 5)
+  fig6_<task>.png      D per timestep along an expert, a successful and a failed episode (Fig. 6)
+  fig7_<task>.png      final success against the number of demos, when several counts ran (Fig. 7)
+  cf_quality_<task>.png  |a' - expert(s, g')| of counterfactual actions, with and without abduction
+  ablation_<task>.png  cf-goalgail variants (sigma, source) beside the defaults, when they ran
+and SUMMARY.md (default RESULTS_DIR/SUMMARY.md) with one table per task and demo count. Running it
+twice gives the same files.
+"""
+import argparse
+import collections
+import csv
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from plot_curves import plot_groups, read_progress, save_figure  # noqa: E402
+from summarise import mean_std, summary_lines  # noqa: E402
+
+# ablation keys and their defaults (train/config.h); a run differing in one is labelled by it
+ABLATION_DEFAULTS = {"cf_sigma": 0.05, "cf_source": "policy", "reward": "log-d"}
+ABLATION_NAMES = {"cf_sigma": "sigma", "cf_source": "source", "reward": "reward"}
+METHOD_ORDER = ["goalgail", "cf-goalgail", "her"]
+IMITATION = ["goalgail", "cf-goalgail"]
+
+
+def find_runs(root, skip):
+    """Run directories under root (sorted), leaving out the folder `skip`."""
+    runs = []
+    for folder, dirs, files in os.walk(root):
+        dirs[:] = sorted(d for d in dirs if os.path.join(folder, d) != skip)
+        if "config.json" in files and "progress.csv" in files:
+            runs.append(folder)
+    return runs
+
+
+def run_label(config):
+    """The method plus the ablation keys that differ from their defaults, e.g. 'cf-goalgail sigma=0.1'."""
+    parts = [config["method"]]
+    if config["method"] != "her":
+        for key, default in ABLATION_DEFAULTS.items():
+            if key.startswith("cf_") and config["method"] != "cf-goalgail":
+                continue
+            if config.get(key, default) != default:
+                parts.append(f"{ABLATION_NAMES[key]}={config[key]}")
+    return " ".join(parts)
+
+
+def group_runs(runs):
+    """{task: {num_demos: {label: [run, ...]}}} from each run's config.json."""
+    groups = collections.defaultdict(lambda: collections.defaultdict(dict))
+    for run in runs:
+        with open(os.path.join(run, "config.json")) as f:
+            config = json.load(f)
+        demos = 0 if config["method"] == "her" else config["num_demos"]
+        groups[config["env"]][demos].setdefault(run_label(config), []).append(run)
+    return groups
+
+
+def ordered(labels):
+    """Labels with the base methods first (goalgail first: p-values are against it)."""
+    def key(label):
+        method = label.split(" ")[0]
+        return (METHOD_ORDER.index(method) if method in METHOD_ORDER else 99, label)
+    return sorted(labels, key=key)
+
+
+def curve_groups(by_demos, count):
+    """[(label, runs)] of the base methods at `count` demos, her (no demos) added."""
+    base = [(l, r) for l, r in by_demos.get(count, {}).items() if " " not in l]
+    base += [(l, r) for l, r in by_demos.get(0, {}).items()]
+    return [(l, dict(base)[l]) for l in ordered(dict(base))]
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def reward_epochs(runs):
+    """Epochs with D samples (rewards/epoch_<k>.csv) in every run, sorted."""
+    sets = []
+    for run in runs:
+        folder = os.path.join(run, "rewards")
+        names = os.listdir(folder) if os.path.isdir(folder) else []
+        sets.append({int(n[6:-4]) for n in names if n.startswith("epoch_") and n.endswith(".csv")})
+    return sorted(set.intersection(*sets)) if sets else []
+
+
+def spread(values, count):
+    """Up to `count` values spread evenly over the sorted list, first and last included."""
+    if len(values) <= count:
+        return values
+    return [values[round(i * (len(values) - 1) / (count - 1))] for i in range(count)]
+
+
+def figure_4(task, groups, out):
+    fig, ax = plt.subplots(figsize=(6, 4))
+    rows = plot_groups(ax, groups, "test/success_rate")
+    ax.set_title(f"{task}, 10 demos: test success (mean, std over seeds)")
+    save_figure(fig, out, ["group", "env_steps", "mean", "std"], rows)
+
+
+def figure_5(task, groups, out):
+    """Histograms of D over [0, 1] pooled over seeds, one row of panels per method."""
+    groups = [(l, r) for l, r in groups if l in IMITATION and reward_epochs(r)]
+    if not groups:
+        return False
+    epochs = spread(reward_epochs([r for _, runs in groups for r in runs]), 4)
+    fig, axes = plt.subplots(len(groups), len(epochs), figsize=(3 * len(epochs), 2.6 * len(groups)),
+                             squeeze=False, sharex=True)
+    bins = np.linspace(0.0, 1.0, 26)
+    rows = []
+    for i, (label, runs) in enumerate(groups):
+        for j, epoch in enumerate(epochs):
+            samples = collections.defaultdict(list)
+            for run in runs:
+                for row in read_csv(os.path.join(run, "rewards", f"epoch_{epoch}.csv")):
+                    samples[row["source"]].append(float(row["d"]))
+            ax = axes[i][j]
+            for source in ("expert", "policy", "counterfactual"):
+                if not samples.get(source):
+                    continue
+                density, _ = np.histogram(samples[source], bins=bins, density=True)
+                ax.stairs(density, bins, label=source, fill=False)
+                rows += [(label, epoch, source, round(lo, 4), round(d, 6))
+                         for lo, d in zip(bins[:-1], density)]
+            ax.set_title(f"{label}, epoch {epoch}", fontsize=9)
+            ax.set_xlabel("D(s, g, a)")
+        axes[i][0].set_ylabel("density")
+        axes[i][0].legend(fontsize=8)
+    fig.suptitle(f"{task}: discriminator output on expert, policy and counterfactual data")
+    save_figure(fig, out, ["group", "epoch", "source", "bin_low", "density"], rows)
+    return True
+
+
+def trajectory_file(run):
+    """(epoch, path) of the run's last trajectories_epoch_<k>.csv, or None."""
+    folder = os.path.join(run, "rewards")
+    if not os.path.isdir(folder):
+        return None
+    epochs = sorted(int(n[len("trajectories_epoch_"):-4]) for n in os.listdir(folder)
+                    if n.startswith("trajectories_epoch_") and n.endswith(".csv"))
+    return (epochs[-1], os.path.join(folder, f"trajectories_epoch_{epochs[-1]}.csv")) if epochs else None
+
+
+def figure_6(task, groups, out):
+    """D per timestep along the expert, success and failure episodes of each method's first run."""
+    panels = [(l, trajectory_file(r[0]), r[0]) for l, r in groups if l in IMITATION]
+    panels = [p for p in panels if p[1] is not None]
+    if not panels:
+        return False
+    fig, axes = plt.subplots(1, len(panels), figsize=(5 * len(panels), 3.6), squeeze=False,
+                             sharey=True)
+    rows = []
+    for ax, (label, (epoch, path), run) in zip(axes[0], panels):
+        series = collections.defaultdict(list)
+        for row in read_csv(path):
+            series[row["kind"]].append((int(row["t"]), float(row["d"])))
+        for kind in ("expert", "success", "failure"):
+            if kind in series:
+                t, d = zip(*series[kind])
+                ax.plot(t, d, label=f"{kind} episode")
+                rows += [(label, epoch, kind, ti, di) for ti, di in series[kind]]
+        ax.set_title(f"{label}, {os.path.basename(run)}, epoch {epoch}", fontsize=9)
+        ax.set_xlabel("timestep")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    axes[0][0].set_ylabel("D(s_t, g, a_t)")
+    fig.suptitle(f"{task}: discriminator output along trajectories")
+    save_figure(fig, out, ["group", "epoch", "kind", "t", "d"], rows)
+    return True
+
+
+def figure_7(task, by_demos, out):
+    """Final test success (mean, std over seeds) against the number of demos."""
+    counts = sorted(c for c in by_demos if c > 0)
+    if len(counts) < 2:
+        return False
+    fig, ax = plt.subplots(figsize=(6, 4))
+    rows = []
+    for label in ordered({l for c in counts for l in by_demos[c] if " " not in l}):
+        points = []
+        for c in counts:
+            runs = by_demos[c].get(label)
+            if runs:
+                finals = [read_progress(r)[-1]["test/success_rate"] for r in runs]
+                m, s = mean_std(finals)
+                points.append((c, m, s, len(runs)))
+        xs, ms, ss, ns = (np.array(v) for v in zip(*points))
+        ax.errorbar(xs, ms, yerr=ss, marker="o", capsize=3, label=label)
+        rows += [(label, int(c), round(m, 6), round(s, 6), int(n)) for c, m, s, n in points]
+    ax.set_xscale("log")
+    ax.set_xticks(counts, [str(c) for c in counts])
+    ax.set_xlabel("expert demonstrations")
+    ax.set_ylabel("final test success")
+    ax.set_title(f"{task}: success at the end of training")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    save_figure(fig, out, ["group", "num_demos", "mean", "std", "runs"], rows)
+    return True
+
+
+def figure_cf_quality(task, groups, out):
+    """Counterfactual action error over training: abduction (eq. 6), no abduction, random."""
+    runs = dict(groups).get("cf-goalgail")
+    if not runs or "cf/err_cf" not in read_progress(runs[0])[-1]:
+        return False
+    fig, ax = plt.subplots(figsize=(6, 4))
+    rows = []
+    for column, name in (("cf/err_cf", "a' = pi(e_m(s, g', e_u(s, g, a))) (eq. 6)"),
+                         ("cf/err_plain", "pi(e_m(s, g', mu_u*)), no abduction"),
+                         ("cf/err_random", "random action")):
+        rows += plot_groups(ax, [(name, runs)], column)
+    ax.set_ylabel("|a - expert(s, g')|")
+    ax.set_title(f"{task}: counterfactual action error (cf-goalgail)")
+    save_figure(fig, out, ["group", "env_steps", "mean", "std"], rows)
+    return True
+
+
+def figure_ablation(task, labels, out):
+    """cf-goalgail variants beside the defaults (and goalgail)."""
+    variants = [l for l in labels if l.startswith("cf-goalgail ")]
+    if not variants:
+        return False
+    groups = [(l, labels[l]) for l in ordered(labels) if l in variants or l in IMITATION]
+    fig, ax = plt.subplots(figsize=(6, 4))
+    rows = plot_groups(ax, groups, "test/success_rate")
+    ax.set_title(f"{task}: cf-goalgail ablations")
+    save_figure(fig, out, ["group", "env_steps", "mean", "std"], rows)
+    return True
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("results", nargs="?", default="results", help="tree of run directories")
+    parser.add_argument("--out", help="figure folder (default RESULTS/figures)")
+    parser.add_argument("--summary", help="summary file (default RESULTS/SUMMARY.md)")
+    args = parser.parse_args()
+    out_dir = args.out or os.path.join(args.results, "figures")
+    summary_path = args.summary or os.path.join(args.results, "SUMMARY.md")
+    runs = find_runs(args.results, os.path.normpath(out_dir))
+    if not runs:
+        sys.exit(f"figures: no run directories (config.json + progress.csv) under {args.results}")
+    os.makedirs(out_dir, exist_ok=True)
+    summary = ["# Summary of the committed runs", "",
+               f"Made by `experiments/figures.py {args.results}` from {len(runs)} run "
+               "directories. Final success: the last epoch's test episodes; evaluated success: "
+               "`cfgail eval` of the last checkpoint; p: Welch's t-test against the table's first "
+               "group; steps to 0.5 / 0.9: where the mean curve first reaches them.", ""]
+    made = []
+    for task, by_demos in sorted(group_runs(runs).items()):
+        slug = task.replace("Fetch", "").lower()
+        # one table per demo count; her (no demos) joins the 10-demo table, or stands alone
+        for count in sorted(by_demos):
+            if count == 0 and 10 in by_demos:
+                continue
+            groups = [(l, by_demos[count][l]) for l in ordered(by_demos[count])]
+            if count == 10:
+                groups += list(by_demos.get(0, {}).items())
+            summary += [f"## {task}, {count} demos" if count else f"## {task}, no demos", ""]
+            summary += summary_lines(groups) + [""]
+        main_groups = curve_groups(by_demos, 10)
+        if main_groups:
+            figure_4(task, main_groups, os.path.join(out_dir, f"fig4_{slug}.png"))
+            made.append(f"fig4_{slug}.png")
+        for name, ok in (
+                (f"fig5_{slug}.png", figure_5(task, main_groups, os.path.join(out_dir, f"fig5_{slug}.png"))),
+                (f"fig6_{slug}.png", figure_6(task, main_groups, os.path.join(out_dir, f"fig6_{slug}.png"))),
+                (f"fig7_{slug}.png", figure_7(task, by_demos, os.path.join(out_dir, f"fig7_{slug}.png"))),
+                (f"cf_quality_{slug}.png",
+                 figure_cf_quality(task, main_groups, os.path.join(out_dir, f"cf_quality_{slug}.png"))),
+                (f"ablation_{slug}.png",
+                 figure_ablation(task, by_demos.get(10, {}), os.path.join(out_dir, f"ablation_{slug}.png")))):
+            if ok:
+                made.append(name)
+    where = os.path.dirname(os.path.abspath(summary_path))
+    summary += ["## Figures", ""] + [
+        f"- [{m}]({os.path.relpath(os.path.join(os.path.abspath(out_dir), m), where)})" for m in made]
+    with open(summary_path, "w") as f:
+        f.write("\n".join(summary) + "\n")
+    print(f"figures: {len(runs)} runs -> {summary_path}, {len(made)} figures in {out_dir}")
+
+
+if __name__ == "__main__":
+    main()
