@@ -90,6 +90,9 @@ void AddTrainCommand(CLI::App& app) {
     if (!args->resume.empty()) {
       run_dir = args->resume;
       trainer = train::Trainer::Resume(run_dir, cmd->count("--epochs") ? args->epochs : 0);
+      trainer->RecordResume("cfgail train --resume " + run_dir.string() +
+                            (cmd->count("--epochs") ? " --epochs " + std::to_string(args->epochs)
+                                                    : std::string()));
       std::fprintf(stderr, "resuming %s at epoch %d of %d\n", run_dir.c_str(),
                    trainer->EpochsDone(), trainer->Config().epochs);
     } else {

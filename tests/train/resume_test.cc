@@ -6,6 +6,8 @@
 
 #include "cfgail/core/error.h"
 #include "cfgail/core/files.h"
+#include "cfgail/core/json.h"
+#include "cfgail/train/build_commit.h"
 #include "cfgail/train/trainer.h"
 
 namespace cfgail::train {
@@ -72,6 +74,7 @@ TEST_P(ResumeTest, StopAndResumeGivesTheSameRun) {
   {
     auto trainer = Trainer::Resume(resumed);
     EXPECT_EQ(trainer->EpochsDone(), 2);
+    trainer->RecordResume("resume call");
     trainer->Train(0, true);
     EXPECT_EQ(trainer->EpochsDone(), 3);
   }
@@ -81,6 +84,13 @@ TEST_P(ResumeTest, StopAndResumeGivesTheSameRun) {
   // the same policy: identical evaluation on identical seeds
   EXPECT_EQ(EvaluateRun(straight, 3, 11)["success_rate"], EvaluateRun(resumed, 3, 11)["success_rate"]);
   EXPECT_TRUE(fs::exists(straight / "eval.json"));
+  // run.json: the build's commit, and one record of the resume with the epoch it started at
+  const Json run = ReadJsonFile(resumed / "run.json");
+  EXPECT_EQ(run["commit"], BuildCommit());
+  ASSERT_EQ(run["resumes"].size(), 1u);
+  EXPECT_EQ(run["resumes"][0]["from_epoch"], 2);
+  EXPECT_EQ(run["resumes"][0]["command"], "resume call");
+  EXPECT_NE(std::string(BuildCommit()), "");
   if (method != "her") {
     EXPECT_TRUE(fs::exists(straight / "demos" / "data" / "main_data.hdf5"));
     EXPECT_TRUE(fs::exists(straight / "rewards" / "epoch_3.csv"));

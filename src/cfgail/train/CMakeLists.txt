@@ -1,10 +1,12 @@
-# the commit a run was built from goes into its run.json
-execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                OUTPUT_VARIABLE cfgail_commit OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT cfgail_commit)
-  set(cfgail_commit unknown)
-endif()
+# the commit a run was built from goes into its run.json: regenerated at every build, so a
+# commit made after configuring is still recorded right
+set(build_commit_cc ${CMAKE_CURRENT_BINARY_DIR}/build_commit.cc)
+add_custom_target(cfgail_build_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${build_commit_cc}
+          -P ${PROJECT_SOURCE_DIR}/cmake/write_build_commit.cmake
+  BYPRODUCTS ${build_commit_cc}
+  COMMENT "Recording the source commit")
 cfgail_library(cfgail_train
-  SOURCES config.cc rollout.cc agent.cc run_files.cc trainer.cc
+  SOURCES config.cc rollout.cc agent.cc run_files.cc trainer.cc ${build_commit_cc}
   DEPS cfgail_env cfgail_expert cfgail_data cfgail_rl cfgail_gail cfgail_scm)
-set_source_files_properties(trainer.cc PROPERTIES COMPILE_DEFINITIONS CFGAIL_GIT_COMMIT="${cfgail_commit}")
+add_dependencies(cfgail_train cfgail_build_commit)

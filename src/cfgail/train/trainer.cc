@@ -17,6 +17,7 @@
 #include "cfgail/nn/mlp.h"
 #include "cfgail/rl/replay_buffer.h"
 #include "cfgail/train/agent.h"
+#include "cfgail/train/build_commit.h"
 #include "cfgail/train/rollout.h"
 #include "cfgail/train/run_files.h"
 
@@ -305,7 +306,7 @@ std::unique_ptr<Trainer> Trainer::Create(const TrainConfig& config, const fs::pa
     impl->agent->PretrainScm(*impl->expert_buffer);
   }
   WriteJsonFile(run_dir / "config.json", impl->config.ToJson());
-  WriteJsonFile(run_dir / "run.json", Json{{"commit", CFGAIL_GIT_COMMIT}, {"command", command}});
+  WriteJsonFile(run_dir / "run.json", Json{{"commit", BuildCommit()}, {"command", command}});
   impl->SaveCheckpoint();
   WriteCsv(run_dir / "progress.csv", ProgressColumns(), {});
   return std::unique_ptr<Trainer>(new Trainer(std::move(impl)));
@@ -325,6 +326,15 @@ std::unique_ptr<Trainer> Trainer::Resume(const fs::path& run_dir, int epochs) {
   impl->LoadCheckpoint();
   if (epochs > 0) WriteJsonFile(run_dir / "config.json", impl->config.ToJson());
   return std::unique_ptr<Trainer>(new Trainer(std::move(impl)));
+}
+
+void Trainer::RecordResume(const std::string& command) {
+  // run.json keeps the first call's commit and command; each resume appends its own
+  const fs::path path = impl_->run_dir / "run.json";
+  Json run = fs::exists(path) ? ReadJsonFile(path) : Json::object();
+  run["resumes"].push_back(
+      Json{{"commit", BuildCommit()}, {"command", command}, {"from_epoch", impl_->epoch}});
+  WriteJsonFile(path, run);
 }
 
 void Trainer::Train(int stop_after, bool quiet) {

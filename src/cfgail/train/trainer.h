@@ -25,6 +25,8 @@ class Trainer {
   // With epochs > 0 the run's budget becomes `epochs` (at least the epochs done), written back to
   // config.json: a finished run can be extended.
   static std::unique_ptr<Trainer> Resume(const std::filesystem::path& run_dir, int epochs = 0);
+  // Appends {commit, command, from_epoch} of a resumed training call to run.json's "resumes".
+  void RecordResume(const std::string& command);
   ~Trainer();
 
   // Trains until the config's epochs are done; with stop_after > 0, stops after that many epochs
