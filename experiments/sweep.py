@@ -65,9 +65,10 @@ def main():
             if run(cmd, demos + ".log", args.dry_run) != 0:
                 sys.exit(f"sweep: recording {demos} failed (see {demos}.log)")
 
-    # every run: skip when finished, resume when started, else start
+    # every run, seed by seed (so each seed's methods finish together and can be committed as a
+    # comparable pair): skip when finished, resume when started, else start
     jobs = []
-    for task, method, count, seed in itertools.product(tasks, methods, counts, seeds):
+    for seed, task, count, method in itertools.product(seeds, tasks, counts, methods):
         run_dir = os.path.join(root, f"{task}-{method}-{count}demos-s{seed}")
         if epochs_done(run_dir) >= epochs:
             print(f"done     {run_dir}")
