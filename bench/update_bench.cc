@@ -183,6 +183,11 @@ Json BenchUpdate(const BenchOptions& options) {
   rl::Ddpg agent(kObs + kGoal, kObs + kGoal, kAction, rl::DdpgConfig{});
   Json methods = Json::object();
   methods["her"] = BenchHer(options, data, agent);
+  // the same update with bfloat16 hidden-layer matmuls (ddpg.bf16_matmul)
+  rl::DdpgConfig bf16;
+  bf16.bf16_matmul = true;
+  rl::Ddpg bf16_agent(kObs + kGoal, kObs + kGoal, kAction, bf16);
+  methods["her bf16"] = BenchHer(options, data, bf16_agent);
   // whole cycles of each method, relative to the same cycle of her
   RandomData expert(10);
   for (const std::string method : {"her", "goalgail", "cf-goalgail"}) {

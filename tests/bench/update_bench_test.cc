@@ -19,7 +19,7 @@ TEST(UpdateBenchTest, HerRowHasRatesAndSplit) {
   for (const char* phase : {"sampling", "batch_tensors", "actor", "critic", "targets"}) {
     EXPECT_GT(her.at("split_ms").at(phase).get<double>(), 0.0) << phase;
   }
-  for (const char* row : {"her cycle", "goalgail cycle", "cf-goalgail cycle"}) {
+  for (const char* row : {"her bf16", "her cycle", "goalgail cycle", "cf-goalgail cycle"}) {
     EXPECT_GT(result.at("methods").at(row).at("updates_per_s").get<double>(), 0.0) << row;
   }
   EXPECT_GT(result.at("act_one_us").get<double>(), 0.0);

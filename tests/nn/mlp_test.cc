@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <ATen/autocast_mode.h>
+
 #include "cfgail/core/error.h"
 
 namespace cfgail::nn {
@@ -31,6 +33,30 @@ TEST_F(MlpTest, CopyAndPolyak) {
   EXPECT_TRUE(torch::allclose(pb[0], 0.9 * before + 0.1 * pa[0], 1e-6, 1e-7));
   CopyParameters(*a, *b);
   for (size_t i = 0; i < pa.size(); ++i) EXPECT_TRUE(pa[i].equal(pb[i]));
+}
+
+TEST_F(MlpTest, Bf16ForwardIsCloseToFloat32AndFollowsWeightChanges) {
+  auto net = MakeMlp(11, {256, 256}, 3);
+  net->push_back(torch::nn::Tanh());
+  const auto x = torch::randn({64, 11});
+  for (int round = 0; round < 2; ++round) {
+    const auto exact = net->forward(x);
+    const auto mixed = ForwardBf16(net, x);
+    // float32 out, bfloat16 rounding (2^-8 relative) only inside the hidden layers
+    EXPECT_EQ(mixed.scalar_type(), torch::kFloat);
+    EXPECT_LT((mixed - exact).abs().max().item<float>(), 2e-2f);
+    EXPECT_GT((mixed - exact).abs().max().item<float>(), 0.0f);  // it did run in bfloat16
+    EXPECT_FALSE(at::autocast::is_cpu_enabled());               // autocast is off again
+    // gradients reach every parameter; after a weight change no stale bfloat16 copy is used
+    net->zero_grad();
+    ForwardBf16(net, x).sum().backward();
+    for (const auto& p : net->parameters()) {
+      ASSERT_TRUE(p.grad().defined());
+      EXPECT_GT(p.grad().abs().sum().item<float>(), 0.0f);
+    }
+    torch::NoGradGuard no_grad;
+    for (auto& p : net->parameters()) p.mul_(1.5);
+  }
 }
 
 TEST_F(MlpTest, FastMlpMatchesTorch) {

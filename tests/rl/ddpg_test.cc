@@ -119,6 +119,25 @@ TEST_F(DdpgTest, UpdateMovesOnlineNetworksAndPolyakMovesTargets) {
   }
 }
 
+TEST_F(DdpgTest, Bf16UpdatesFitTheCriticLikeFloat32) {
+  // y = r (stop_bootstrap) on a fixed batch: both precisions drive the critic loss down alike
+  config_.hidden = {64, 64};
+  auto batch = RandomBatch(64);
+  batch.stop_bootstrap = torch::ones({64, 1});
+  double final_loss[2];
+  for (int bf16 = 0; bf16 < 2; ++bf16) {
+    torch::manual_seed(0);
+    config_.bf16_matmul = bf16 == 1;
+    Ddpg agent(kActorIn, kCriticIn, kAct, config_);
+    DdpgMetrics first, last;
+    agent.StepCritic(batch, first);
+    for (int k = 0; k < 300; ++k) agent.StepCritic(batch, last);
+    EXPECT_LT(last.critic_loss, 0.1 * first.critic_loss) << "bf16_matmul " << bf16;
+    final_loss[bf16] = last.critic_loss;
+  }
+  EXPECT_LT(final_loss[1], 3.0 * final_loss[0] + 1e-3);
+}
+
 TEST_F(DdpgTest, ActOneEqualsAct) {
   config_.hidden = {256, 256, 256};
   Ddpg agent(kActorIn, kCriticIn, kAct, config_);
@@ -212,6 +231,7 @@ TEST(DdpgConfigTest, JsonRoundTripAndUnknownKeys) {
   c.hidden = {64, 32};
   c.gamma = 0.99;
   c.bc_weight = 0.5;
+  c.bf16_matmul = true;
   const DdpgConfig d = DdpgConfig::FromJson(c.ToJson());
   EXPECT_EQ(d.ToJson(), c.ToJson());
   EXPECT_EQ(DdpgConfig::FromJson(Json::object()).ToJson(), DdpgConfig().ToJson());

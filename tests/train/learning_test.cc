@@ -10,8 +10,9 @@ namespace cfgail::train {
 namespace {
 namespace fs = std::filesystem;
 
-double TrainReach(const std::string& method, int epochs, int cycles) {
+double TrainReach(const std::string& method, int epochs, int cycles, bool bf16 = false) {
   TrainConfig c;
+  c.ddpg.bf16_matmul = bf16;
   c.env = "FetchReach";
   c.method = method;
   c.seed = 1;
@@ -19,18 +20,23 @@ double TrainReach(const std::string& method, int epochs, int cycles) {
   c.cycles = cycles;
   c.test_episodes = 20;
   c.scm.pretrain_iterations = 300;
-  const fs::path run = fs::temp_directory_path() / ("cfgail_learning_" + method);
+  const fs::path run =
+      fs::temp_directory_path() / ("cfgail_learning_" + method + (bf16 ? "_bf16" : ""));
   fs::remove_all(run);
   auto trainer = Trainer::Create(c, run);
   trainer->Train(0, true);
   const double success = trainer->Evaluate(50, 12345);
-  std::printf("%s on FetchReach: last epoch test success %.2f, 50-episode eval %.2f\n",
-              method.c_str(), trainer->LastTestSuccess(), success);
+  std::printf("%s%s on FetchReach: last epoch test success %.2f, 50-episode eval %.2f\n",
+              method.c_str(), bf16 ? " (bf16 matmuls)" : "", trainer->LastTestSuccess(), success);
   return success;
 }
 
 // budgets: epochs of 10 cycles (1,000 env steps each); the imitation methods get no env reward
 TEST(LearningTest, HerLearnsFetchReach) { EXPECT_GE(TrainReach("her", 3, 10), 0.9); }
+// bfloat16 hidden matmuls: with seed 1, 3 epochs gave 0.90 (float32: 1.00), 4 epochs 1.00
+TEST(LearningTest, HerWithBf16MatmulsLearnsFetchReach) {
+  EXPECT_GE(TrainReach("her", 4, 10, true), 0.9);
+}
 TEST(LearningTest, GoalGailLearnsFetchReachFromTenDemos) {
   EXPECT_GE(TrainReach("goalgail", 8, 10), 0.9);
 }

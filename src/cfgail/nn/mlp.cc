@@ -10,6 +10,8 @@
 #include <immintrin.h>
 #endif
 
+#include <ATen/autocast_mode.h>
+
 #include "cfgail/core/error.h"
 
 namespace cfgail::nn {
@@ -111,6 +113,32 @@ void PolyakUpdate(const torch::nn::Module& source, torch::nn::Module& target, do
   // target + (1 - polyak) * (source - target) = polyak * target + (1 - polyak) * source
   torch::NoGradGuard no_grad;
   for (size_t i = 0; i < from.size(); ++i) to[i].lerp_(from[i], 1.0 - polyak);
+}
+
+torch::Tensor ForwardBf16(torch::nn::Sequential& net, const torch::Tensor& x) {
+  // the last Linear layer and what follows it (e.g. a Tanh) stay in float32
+  size_t last_linear = 0;
+  for (size_t i = 0; i < net->size(); ++i) {
+    if (net->ptr(i)->as<torch::nn::Linear>() != nullptr) last_linear = i;
+  }
+  torch::Tensor h = x;
+  {
+    // CPU autocast for the hidden layers; restored, and its weight-cast cache cleared, on exit
+    // (the cached bfloat16 copies would otherwise outlive the next optimiser step)
+    const bool was_enabled = at::autocast::is_cpu_enabled();
+    const at::ScalarType was_dtype = at::autocast::get_autocast_cpu_dtype();
+    at::autocast::set_cpu_enabled(true);
+    at::autocast::set_autocast_cpu_dtype(torch::kBFloat16);
+    for (auto layer = net->begin(); layer != net->begin() + last_linear; ++layer) {
+      h = layer->forward(h);
+    }
+    at::autocast::set_cpu_enabled(was_enabled);
+    at::autocast::set_autocast_cpu_dtype(was_dtype);
+    at::autocast::clear_cache();
+  }
+  h = h.to(torch::kFloat);
+  for (auto layer = net->begin() + last_linear; layer != net->end(); ++layer) h = layer->forward(h);
+  return h;
 }
 
 void SetNumThreads(int threads) {

@@ -51,7 +51,8 @@ Json DdpgConfig::ToJson() const {
               {"clip_target", clip_target},
               {"clip_target_low", clip_target_low},
               {"clip_target_high", clip_target_high},
-              {"bc_weight", bc_weight}};
+              {"bc_weight", bc_weight},
+              {"bf16_matmul", bf16_matmul}};
 }
 
 DdpgConfig DdpgConfig::FromJson(const Json& j) {
@@ -59,7 +60,8 @@ DdpgConfig DdpgConfig::FromJson(const Json& j) {
   DdpgConfig c;
   const std::set<std::string> known = {
       "hidden",    "actor_lr",    "critic_lr",       "polyak",           "gamma",
-      "action_l2", "clip_target", "clip_target_low", "clip_target_high", "bc_weight"};
+      "action_l2", "clip_target", "clip_target_low", "clip_target_high", "bc_weight",
+      "bf16_matmul"};
   for (const auto& item : j.items()) {
     if (!known.count(item.key())) throw Error("ddpg config: unknown key '" + item.key() + "'");
   }
@@ -78,6 +80,7 @@ DdpgConfig DdpgConfig::FromJson(const Json& j) {
     c.clip_target_high = JsonGet<double>(j, "clip_target_high", where);
   }
   if (j.contains("bc_weight")) c.bc_weight = JsonGet<double>(j, "bc_weight", where);
+  if (j.contains("bf16_matmul")) c.bf16_matmul = JsonGet<bool>(j, "bf16_matmul", where);
   c.Validate();
   return c;
 }
@@ -88,6 +91,7 @@ struct Ddpg::Impl {
       : actor_in_dim(actor_in),
         critic_in_dim(critic_in),
         action_dim(action),
+        bf16(config.bf16_matmul),
         actor(nn::MakeMlp(actor_in, config.hidden, action)),
         critic(nn::MakeMlp(critic_in + action, config.hidden, 1)),
         actor_target(nn::MakeMlp(actor_in, config.hidden, action)),
@@ -103,13 +107,19 @@ struct Ddpg::Impl {
     actor_params = actor->parameters();
   }
 
+  // the forward of `net` used by the updates: float32, or bfloat16 hidden matmuls
+  torch::Tensor Forward(torch::nn::Sequential& net, const torch::Tensor& in) const {
+    return bf16 ? nn::ForwardBf16(net, in) : net->forward(in);
+  }
+
   // Q(critic_in, a) of `net`: [B, critic_in_dim], [B, action_dim] -> [B, 1]
-  static torch::Tensor QOf(torch::nn::Sequential& net, const torch::Tensor& critic_in,
-                           const torch::Tensor& actions) {
-    return net->forward(torch::cat({critic_in, actions}, 1));
+  torch::Tensor QOf(torch::nn::Sequential& net, const torch::Tensor& critic_in,
+                    const torch::Tensor& actions) const {
+    return Forward(net, torch::cat({critic_in, actions}, 1));
   }
 
   int actor_in_dim, critic_in_dim, action_dim;
+  bool bf16;
   torch::nn::Sequential actor, critic, actor_target, critic_target;
   torch::optim::Adam actor_opt, critic_opt;
   std::vector<torch::Tensor> actor_params;  // handles of actor's parameters, listed once
@@ -142,21 +152,17 @@ void Ddpg::ActOne(const float* actor_in, float* action_out) {
   impl_->act_one.Forward(actor_in, action_out);
 }
 
-torch::Tensor Ddpg::ActorForward(const torch::Tensor& actor_in) {
-  return impl_->actor->forward(actor_in);
-}
-
 torch::Tensor Ddpg::Q(const torch::Tensor& critic_in, const torch::Tensor& actions) {
   torch::NoGradGuard no_grad;
-  return Impl::QOf(impl_->critic, critic_in, actions);
+  return impl_->QOf(impl_->critic, critic_in, actions);
 }
 
 torch::Tensor Ddpg::TargetQ(const DdpgBatch& batch) {
   // y = r + gamma (1 - stop) Q'(s', pi'(s')), clipped (eq. 9): [B, 1]
   Impl& m = *impl_;
   torch::NoGradGuard no_grad;
-  const auto next_q = Impl::QOf(m.critic_target, batch.next_critic_in,
-                                m.actor_target->forward(batch.next_actor_in));
+  const auto next_q = m.QOf(m.critic_target, batch.next_critic_in,
+                            m.Forward(m.actor_target, batch.next_actor_in));
   auto bootstrap = batch.stop_bootstrap.defined()
                        ? (1.0 - batch.stop_bootstrap) * (config_.gamma * next_q)
                        : config_.gamma * next_q;
@@ -176,11 +182,11 @@ void Ddpg::StepActor(const DdpgBatch& batch, DdpgMetrics& metrics) {
   // actor loss -Q(s, pi(s)) + action_l2 mean(pi^2) [+ bc_weight MSE(pi(s_E), a_E)] (eq. 10),
   // differentiated for the actor's parameters only (the critic's weight gradients are skipped)
   Impl& m = *impl_;
-  const auto pi = m.actor->forward(batch.actor_in);
+  const auto pi = m.Forward(m.actor, batch.actor_in);
   auto actor_loss =
-      -Impl::QOf(m.critic, batch.critic_in, pi).mean() + config_.action_l2 * pi.pow(2).mean();
+      -m.QOf(m.critic, batch.critic_in, pi).mean() + config_.action_l2 * pi.pow(2).mean();
   if (config_.bc_weight > 0.0 && batch.bc_actor_in.defined() && batch.bc_actions.defined()) {
-    const auto bc = torch::mse_loss(m.actor->forward(batch.bc_actor_in), batch.bc_actions);
+    const auto bc = torch::mse_loss(m.Forward(m.actor, batch.bc_actor_in), batch.bc_actions);
     actor_loss = actor_loss + config_.bc_weight * bc;
     metrics.bc_loss = bc.item<double>();
   }
@@ -194,7 +200,7 @@ void Ddpg::StepCritic(const DdpgBatch& batch, DdpgMetrics& metrics) {
   // critic loss MSE(Q(s, a), y) (eq. 9)
   Impl& m = *impl_;
   const auto target = TargetQ(batch);
-  const auto q = Impl::QOf(m.critic, batch.critic_in, batch.actions);
+  const auto q = m.QOf(m.critic, batch.critic_in, batch.actions);
   const auto critic_loss = torch::mse_loss(q, target);
   m.critic_opt.zero_grad();
   critic_loss.backward();

@@ -27,6 +27,9 @@ struct DdpgConfig {
   double clip_target_low = -1.0;  // in units of the horizon 1/(1-gamma): -1 for rewards in [-1, 0]
   double clip_target_high = 0.0;  // in the same units: 0 for rewards <= 0, 1 for rewards in [0, 1]
   double bc_weight = 0.0;    // weight of the behaviour-cloning term on expert data (0 = off)
+  // hidden-layer matmuls of the updates in bfloat16 (nn::ForwardBf16; float32 weights, Adam and
+  // output layers): ~1.6x faster updates on AVX512-BF16 CPUs; rollouts stay float32. Off by default.
+  bool bf16_matmul = false;
 
   void Validate() const;  // throws Error on a bad value
   double ClipLow() const;   // lower bound of y: clip_target_low / (1 - gamma)
@@ -78,8 +81,6 @@ class Ddpg {
   // The critic's regression target y of eq. 9 for `batch`, no gradient: [B, 1].
   torch::Tensor TargetQ(const DdpgBatch& batch);
 
-  // Differentiable actor output [B, action_dim] (for counterfactual actions, eq. 8).
-  torch::Tensor ActorForward(const torch::Tensor& actor_in);
   // Q(critic_in, a) [B, 1], no gradient.
   torch::Tensor Q(const torch::Tensor& critic_in, const torch::Tensor& actions);
 
