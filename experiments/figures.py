@@ -5,7 +5,8 @@
 
 Every folder under RESULTS_DIR (default results/) with a config.json and a progress.csv is a run.
 Runs are grouped by their resolved config: task, number of demos, and a label made of the method
-and the ablation keys that differ from their defaults (cf_sigma, cf_source, reward). It writes,
+and the variant keys (VARIANT_KEYS: sigma and source of the counterfactuals, policy input,
+reward, episodes and updates per cycle, bf16 matmuls) that differ from their defaults. It writes,
 per task, into FIGURES_DIR (default RESULTS_DIR/figures), each PNG with a CSV of what it plots:
   fig4_<task>.png      test success against env steps, the 10-demo groups (paper Fig. 4)
   fig5_<task>.png      distributions of D on expert, policy and counterfactual data (Fig. 5)
@@ -32,11 +33,19 @@ import numpy as np  # noqa: E402
 from plot_curves import plot_groups, read_progress, save_figure  # noqa: E402
 from summarise import mean_std, summary_lines  # noqa: E402
 
-# ablation keys and their defaults (train/config.h); a run differing in one is labelled by it
-ABLATION_DEFAULTS = {"cf_sigma": 0.05, "cf_source": "policy", "reward": "log-d"}
-ABLATION_NAMES = {"cf_sigma": "sigma", "cf_source": "source", "reward": "reward"}
-METHOD_ORDER = ["goalgail", "cf-goalgail", "her"]
+# config keys that make a run a variant, with their defaults (train/config.h) and the methods
+# they apply to; a run differing in one is labelled by it, e.g. 'cf-goalgail sigma=0.1'
 IMITATION = ["goalgail", "cf-goalgail"]
+VARIANT_KEYS = {
+    "cf_sigma": ("sigma", 0.05, ["cf-goalgail"]),
+    "cf_source": ("source", "policy", ["cf-goalgail"]),
+    "policy_input": ("policy_input", "state-goal-motivator", ["cf-goalgail"]),
+    "reward": ("reward", "log-d", IMITATION),
+    "episodes_per_cycle": ("episodes_per_cycle", 2, IMITATION + ["her"]),
+    "updates_per_cycle": ("updates_per_cycle", 40, IMITATION + ["her"]),
+    "ddpg.bf16_matmul": ("bf16", False, IMITATION + ["her"]),
+}
+METHOD_ORDER = ["goalgail", "cf-goalgail", "her"]
 
 
 def find_runs(root, skip):
@@ -49,15 +58,22 @@ def find_runs(root, skip):
     return runs
 
 
+def config_value(config, dotted):
+    """The value of a dotted key ('ddpg.bf16_matmul') in a nested config, None when absent."""
+    for part in dotted.split("."):
+        if not isinstance(config, dict) or part not in config:
+            return None
+        config = config[part]
+    return config
+
+
 def run_label(config):
-    """The method plus the ablation keys that differ from their defaults, e.g. 'cf-goalgail sigma=0.1'."""
+    """The method plus the variant keys that differ from their defaults."""
     parts = [config["method"]]
-    if config["method"] != "her":
-        for key, default in ABLATION_DEFAULTS.items():
-            if key.startswith("cf_") and config["method"] != "cf-goalgail":
-                continue
-            if config.get(key, default) != default:
-                parts.append(f"{ABLATION_NAMES[key]}={config[key]}")
+    for key, (name, default, methods) in VARIANT_KEYS.items():
+        value = config_value(config, key)
+        if config["method"] in methods and value is not None and value != default:
+            parts.append(f"{name}={json.dumps(value).strip(chr(34))}")
     return " ".join(parts)
 
 
