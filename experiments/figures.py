@@ -288,7 +288,7 @@ def main():
                 continue
             groups = [(l, by_demos[count][l]) for l in ordered(by_demos[count])]
             if count == 10:
-                groups += list(by_demos.get(0, {}).items())
+                groups += [(l, by_demos[0][l]) for l in ordered(by_demos.get(0, {}))]
             summary += [f"## {task}, {count} demos" if count else f"## {task}, no demos", ""]
             summary += summary_lines(groups) + [""]
         main_groups = curve_groups(by_demos, 10)
