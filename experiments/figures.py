@@ -125,16 +125,21 @@ def spread(values, count):
     return [values[round(i * (len(values) - 1) / (count - 1))] for i in range(count)]
 
 
-def figure_4(task, groups, out):
+def figure_4(task, by_demos, out):
+    """Test success against env steps of the 10-demo groups (and her)."""
+    groups = curve_groups(by_demos, 10)
+    if not groups:
+        return False
     fig, ax = plt.subplots(figsize=(6, 4))
     rows = plot_groups(ax, groups, "test/success_rate")
     ax.set_title(f"{task}, 10 demos: test success (mean, std over seeds)")
     save_figure(fig, out, ["group", "env_steps", "mean", "std"], rows)
+    return True
 
 
-def figure_5(task, groups, out):
-    """Histograms of D over [0, 1] pooled over seeds, one row of panels per method."""
-    groups = [(l, r) for l, r in groups if l in IMITATION and reward_epochs(r)]
+def figure_5(task, by_demos, out):
+    """Histograms of D over [0, 1] pooled over seeds, one row of panels per method (10 demos)."""
+    groups = [(l, r) for l, r in curve_groups(by_demos, 10) if l in IMITATION and reward_epochs(r)]
     if not groups:
         return False
     epochs = spread(reward_epochs([r for _, runs in groups for r in runs]), 4)
@@ -175,9 +180,10 @@ def trajectory_file(run):
     return (epochs[-1], os.path.join(folder, f"trajectories_epoch_{epochs[-1]}.csv")) if epochs else None
 
 
-def figure_6(task, groups, out):
+def figure_6(task, by_demos, out):
     """D per timestep along the expert, success and failure episodes of each method's first run."""
-    panels = [(l, trajectory_file(r[0]), r[0]) for l, r in groups if l in IMITATION]
+    panels = [(l, trajectory_file(r[0]), r[0]) for l, r in curve_groups(by_demos, 10)
+              if l in IMITATION]
     panels = [p for p in panels if p[1] is not None]
     if not panels:
         return False
@@ -232,9 +238,9 @@ def figure_7(task, by_demos, out):
     return True
 
 
-def figure_cf_quality(task, groups, out):
+def figure_cf_quality(task, by_demos, out):
     """Counterfactual action error over training: abduction (eq. 6), no abduction, random."""
-    runs = dict(groups).get("cf-goalgail")
+    runs = by_demos.get(10, {}).get("cf-goalgail")
     if not runs or "cf/err_cf" not in read_progress(runs[0])[-1]:
         return False
     fig, ax = plt.subplots(figsize=(6, 4))
@@ -249,8 +255,9 @@ def figure_cf_quality(task, groups, out):
     return True
 
 
-def figure_ablation(task, labels, out):
-    """cf-goalgail variants beside the defaults (and goalgail)."""
+def figure_ablation(task, by_demos, out):
+    """cf-goalgail variants beside the defaults (and goalgail), 10 demos."""
+    labels = by_demos.get(10, {})
     variants = [l for l in labels if l.startswith("cf-goalgail ")]
     if not variants:
         return False
@@ -260,6 +267,26 @@ def figure_ablation(task, labels, out):
     ax.set_title(f"{task}: cf-goalgail ablations")
     save_figure(fig, out, ["group", "env_steps", "mean", "std"], rows)
     return True
+
+
+# the figures of a task: file stem and the function drawing it (False: no data for it)
+FIGURES = [("fig4", figure_4), ("fig5", figure_5), ("fig6", figure_6), ("fig7", figure_7),
+           ("cf_quality", figure_cf_quality), ("ablation", figure_ablation)]
+
+
+def summary_tables(task, by_demos):
+    """Markdown lines: one table per demo count; her (no demos) joins the 10-demo table, or
+    stands alone when there is none."""
+    lines = []
+    for count in sorted(by_demos):
+        if count == 0 and 10 in by_demos:
+            continue
+        groups = [(l, by_demos[count][l]) for l in ordered(by_demos[count])]
+        if count == 10:
+            groups += [(l, by_demos[0][l]) for l in ordered(by_demos.get(0, {}))]
+        lines += [f"## {task}, {count} demos" if count else f"## {task}, no demos", ""]
+        lines += summary_lines(groups) + [""]
+    return lines
 
 
 def main():
@@ -281,29 +308,11 @@ def main():
                "group; steps to 0.5 / 0.9: where the mean curve first reaches them.", ""]
     made = []
     for task, by_demos in sorted(group_runs(runs).items()):
+        summary += summary_tables(task, by_demos)
         slug = task.replace("Fetch", "").lower()
-        # one table per demo count; her (no demos) joins the 10-demo table, or stands alone
-        for count in sorted(by_demos):
-            if count == 0 and 10 in by_demos:
-                continue
-            groups = [(l, by_demos[count][l]) for l in ordered(by_demos[count])]
-            if count == 10:
-                groups += [(l, by_demos[0][l]) for l in ordered(by_demos.get(0, {}))]
-            summary += [f"## {task}, {count} demos" if count else f"## {task}, no demos", ""]
-            summary += summary_lines(groups) + [""]
-        main_groups = curve_groups(by_demos, 10)
-        if main_groups:
-            figure_4(task, main_groups, os.path.join(out_dir, f"fig4_{slug}.png"))
-            made.append(f"fig4_{slug}.png")
-        for name, ok in (
-                (f"fig5_{slug}.png", figure_5(task, main_groups, os.path.join(out_dir, f"fig5_{slug}.png"))),
-                (f"fig6_{slug}.png", figure_6(task, main_groups, os.path.join(out_dir, f"fig6_{slug}.png"))),
-                (f"fig7_{slug}.png", figure_7(task, by_demos, os.path.join(out_dir, f"fig7_{slug}.png"))),
-                (f"cf_quality_{slug}.png",
-                 figure_cf_quality(task, main_groups, os.path.join(out_dir, f"cf_quality_{slug}.png"))),
-                (f"ablation_{slug}.png",
-                 figure_ablation(task, by_demos.get(10, {}), os.path.join(out_dir, f"ablation_{slug}.png")))):
-            if ok:
+        for stem, draw in FIGURES:
+            name = f"{stem}_{slug}.png"
+            if draw(task, by_demos, os.path.join(out_dir, name)):
                 made.append(name)
     where = os.path.dirname(os.path.abspath(summary_path))
     summary += ["## Figures", ""] + [
