@@ -67,6 +67,23 @@ void Linear(const float* x, int in, const float* weight_t, const float* bias, in
   LinearPortable(x, in, weight_t, bias, out_padded, y);
 }
 
+// CPU bfloat16 autocast for a scope; the previous state is restored, and the weight-cast cache
+// cleared, on exit, also when a forward throws (cached bfloat16 copies of the weights would
+// otherwise outlive the next optimiser step)
+struct Bf16Autocast {
+  Bf16Autocast() {
+    at::autocast::set_cpu_enabled(true);
+    at::autocast::set_autocast_cpu_dtype(torch::kBFloat16);
+  }
+  ~Bf16Autocast() {
+    at::autocast::set_cpu_enabled(was_enabled);
+    at::autocast::set_autocast_cpu_dtype(was_dtype);
+    at::autocast::clear_cache();
+  }
+  const bool was_enabled = at::autocast::is_cpu_enabled();
+  const at::ScalarType was_dtype = at::autocast::get_autocast_cpu_dtype();
+};
+
 }  // namespace
 
 torch::nn::Sequential MakeMlp(int in_dim, const std::vector<int>& hidden, int out_dim,
@@ -123,18 +140,10 @@ torch::Tensor ForwardBf16(torch::nn::Sequential& net, const torch::Tensor& x) {
   }
   torch::Tensor h = x;
   {
-    // CPU autocast for the hidden layers; restored, and its weight-cast cache cleared, on exit
-    // (the cached bfloat16 copies would otherwise outlive the next optimiser step)
-    const bool was_enabled = at::autocast::is_cpu_enabled();
-    const at::ScalarType was_dtype = at::autocast::get_autocast_cpu_dtype();
-    at::autocast::set_cpu_enabled(true);
-    at::autocast::set_autocast_cpu_dtype(torch::kBFloat16);
+    Bf16Autocast autocast;
     for (auto layer = net->begin(); layer != net->begin() + last_linear; ++layer) {
       h = layer->forward(h);
     }
-    at::autocast::set_cpu_enabled(was_enabled);
-    at::autocast::set_autocast_cpu_dtype(was_dtype);
-    at::autocast::clear_cache();
   }
   h = h.to(torch::kFloat);
   for (auto layer = net->begin() + last_linear; layer != net->end(); ++layer) h = layer->forward(h);
