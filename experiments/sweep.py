@@ -4,7 +4,9 @@
     sweep.py experiments/fig4.json [--jobs 2] [--cfgail build/apps/cfgail/cfgail] [--dry-run]
 
 A config lists "tasks", "methods", "num_demos" (counts), "seeds", "epochs", an optional "set"
-({key: value} passed as --set key=value to every run) and "root" (where run dirs go). Each
+({key: value} passed as --set key=value to every run), optional "variants" ({name: {key: value}}:
+each run is repeated once per variant with its keys set, in <run dir>-<name>; the name "" keeps the
+plain run dir) and "root" (where run dirs go). Each
 (task, count, seed) gets its demos recorded once under <root>/demos/ and shared by all methods,
 so both methods see the same demonstrations. A finished run is skipped, an interrupted one is
 resumed from its checkpoint, so the sweep can be stopped and started again at any time.
@@ -26,6 +28,11 @@ def epochs_done(run_dir):
             return sum(1 for _ in csv.DictReader(f))
     except OSError:
         return 0
+
+
+def as_flags(keys):
+    """{key: value} as cfgail's --set flags, values in JSON."""
+    return [f"--set={k}={json.dumps(v)}" for k, v in keys.items()]
 
 
 def run(command, log_path, dry_run):
@@ -53,7 +60,12 @@ def main():
         sys.exit(f"sweep: {args.config}: {e}")
     if args.jobs < 1:
         sys.exit("sweep: --jobs must be positive")
-    overrides = [f"--set={k}={json.dumps(v)}" for k, v in cfg.get("set", {}).items()]
+    overrides = as_flags(cfg.get("set", {}))
+    variants = cfg.get("variants", {"": {}})
+    if not isinstance(variants, dict) or not variants or \
+            not all(isinstance(v, dict) for v in variants.values()):
+        sys.exit(f"sweep: {args.config}: \"variants\" must be a non-empty object of "
+                 "{name: {key: value}}")
 
     # demos once per (task, count, seed), shared by every method
     for task, count, seed in itertools.product(tasks, counts, seeds):
@@ -68,8 +80,10 @@ def main():
     # every run, seed by seed (so each seed's methods finish together and can be committed as a
     # comparable pair): skip when finished, resume when started, else start
     jobs = []
-    for seed, task, count, method in itertools.product(seeds, tasks, counts, methods):
-        run_dir = os.path.join(root, f"{task}-{method}-{count}demos-s{seed}")
+    for seed, task, count, method, variant in itertools.product(seeds, tasks, counts, methods,
+                                                                 variants):
+        suffix = f"-{variant}" if variant else ""
+        run_dir = os.path.join(root, f"{task}-{method}-{count}demos-s{seed}{suffix}")
         if epochs_done(run_dir) >= epochs:
             print(f"done     {run_dir}")
             continue
@@ -78,7 +92,8 @@ def main():
         else:
             demos = os.path.join(root, "demos", f"{task}-{count}-s{seed}")
             cmd = [args.cfgail, "train", "--env", task, "--method", method, "--seed", str(seed),
-                   "--epochs", str(epochs), "--demos", demos, "--run", run_dir] + overrides
+                   "--epochs", str(epochs), "--demos", demos, "--run", run_dir] + overrides \
+                + as_flags(variants[variant])
         jobs.append((cmd, run_dir + ".log"))
     with ThreadPoolExecutor(max_workers=args.jobs) as pool:
         codes = list(pool.map(lambda j: run(j[0], j[1], args.dry_run), jobs))

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The sweep runner records shared demos, runs every job, and on a second call skips finished runs.
+# The sweep runner records shared demos, runs every job (each variant with its keys set), and on a
+# second call skips finished runs.
 # Usage: sweep_test.sh PYTHON SOURCE_DIR CFGAIL_BINARY
 set -euo pipefail
 python=$1 src=$2 cfgail=$3
@@ -8,10 +9,16 @@ trap 'rm -rf "$work"' EXIT
 cd "$work"
 "$python" "$src/experiments/sweep.py" "$src/experiments/tiny_sweep.json" --cfgail "$cfgail" > first.txt
 [ -f runs/tiny/demos/FetchReach-2-s0/data/main_data.hdf5 ] || { echo "no shared demos"; exit 1; }
+cf_sigma() { "$python" -c 'import json, sys; print(json.load(open(sys.argv[1]))["cf_sigma"])' "$1"; }
 for m in goalgail cf-goalgail; do
-  rows=$(($(wc -l < "runs/tiny/FetchReach-$m-2demos-s0/progress.csv") - 1))
-  [ "$rows" -eq 2 ] || { echo "$m: $rows epochs, expected 2"; exit 1; }
+  for variant in "" -sigma0.1; do
+    run=runs/tiny/FetchReach-$m-2demos-s0$variant
+    rows=$(($(wc -l < "$run/progress.csv") - 1))
+    [ "$rows" -eq 2 ] || { echo "$run: $rows epochs, expected 2"; exit 1; }
+    expected=0.05; [ -n "$variant" ] && expected=0.1
+    [ "$(cf_sigma "$run/config.json")" = "$expected" ] || { echo "$run: cf_sigma not $expected"; exit 1; }
+  done
 done
 "$python" "$src/experiments/sweep.py" "$src/experiments/tiny_sweep.json" --cfgail "$cfgail" > second.txt
-[ "$(grep -c '^done' second.txt)" -eq 2 ] || { echo "finished runs were not skipped"; cat second.txt; exit 1; }
-echo "sweep: 2 runs, demos shared, finished runs skipped"
+[ "$(grep -c '^done' second.txt)" -eq 4 ] || { echo "finished runs were not skipped"; cat second.txt; exit 1; }
+echo "sweep: 4 runs (2 methods x 2 variants), demos shared, variant keys set, finished runs skipped"
