@@ -1,6 +1,7 @@
 // BenchUpdate: updates/s of one training update per method at batch 256 on one thread, with the
-// time split of its phases, and the batch-1 actor inference time. Rows for further methods are
-// added as functions like BenchHer that time their phases with a PhaseTimer.
+// time split of its phases, beside the update's matrix products alone (its ceiling), and the
+// batch-1 actor inference time. Rows for further methods are added as functions like BenchHer
+// that time their phases with a PhaseTimer.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -173,6 +174,64 @@ Json BenchMethodCycle(const BenchOptions& options, const std::string& method, Ra
               {"scm_updates_per_cycle", method == "cf-goalgail" ? config.scm.updates_per_cycle : 0}};
 }
 
+// The matrix products of one DDPG update alone (FetchPush shapes, 3 x 256 hidden layers, batch
+// 256): the ceiling of an update that also does elementwise work, casts and Adam. Each product
+// is [m, k] x [k, n]; the hidden layers' products run in bfloat16 when `bf16` (as under
+// ddpg.bf16_matmul), the output layers' in float32.
+struct Matmul {
+  int64_t m, k, n;
+  bool bf16;
+};
+
+std::vector<Matmul> UpdateMatmuls(bool bf16) {
+  const int64_t h = 256, b = kBatch;
+  std::vector<Matmul> products;
+  // forward of a network in -> h -> h -> h -> out
+  auto forward = [&](int64_t in, int64_t out) {
+    products.insert(products.end(), {{b, in, h, bf16}, {b, h, h, bf16}, {b, h, h, bf16},
+                                     {b, h, out, false}});
+  };
+  // gradients of the layers' inputs, from the output back (to the network's input if asked)
+  auto input_grads = [&](int64_t in, int64_t out, bool to_network_input) {
+    products.insert(products.end(), {{b, out, h, false}, {b, h, h, bf16}, {b, h, h, bf16}});
+    if (to_network_input) products.push_back({b, h, in, bf16});
+  };
+  // gradients of the weights, dW = dY^T X
+  auto weight_grads = [&](int64_t in, int64_t out) {
+    products.insert(products.end(), {{out, b, h, false}, {h, b, h, bf16}, {h, b, h, bf16},
+                                     {h, b, in, bf16}});
+  };
+  const int64_t actor_in = kObs + kGoal, critic_in = kObs + kGoal + kAction;
+  // actor step: pi(s), Q(s, pi(s)), dQ/da back through the critic, the actor's backward
+  forward(actor_in, kAction), forward(critic_in, 1), input_grads(critic_in, 1, true);
+  input_grads(actor_in, kAction, false), weight_grads(actor_in, kAction);
+  // critic step: pi'(s'), Q'(s', pi'(s')), Q(s, a), the critic's backward
+  forward(actor_in, kAction), forward(critic_in, 1), forward(critic_in, 1);
+  input_grads(critic_in, 1, false), weight_grads(critic_in, 1);
+  return products;
+}
+
+// the 'matmul limit' rows: updates/s if an update were its matrix products only
+Json BenchMatmulLimit(const BenchOptions& options, bool bf16) {
+  const auto products = UpdateMatmuls(bf16);
+  std::vector<std::pair<torch::Tensor, torch::Tensor>> operands;
+  double flop = 0.0;
+  for (const auto& p : products) {
+    const auto dtype = p.bf16 ? torch::kBFloat16 : torch::kFloat32;
+    operands.emplace_back(torch::randn({p.m, p.k}).to(dtype), torch::randn({p.k, p.n}).to(dtype));
+    flop += 2.0 * p.m * p.k * p.n;
+  }
+  auto update = [&] {
+    for (const auto& [a, b] : operands) torch::mm(a, b);
+  };
+  const int calls = std::max(1, static_cast<int>(options.seconds / options.repeats / 0.01));
+  const double ms = 1e-3 * MedianCallUs(update, options.repeats, calls);
+  return Json{{"updates_per_s", 1e3 / ms},
+              {"split_ms", {{"matmuls", ms}}},
+              {"gflop_per_update", 1e-9 * flop},
+              {"gflop_per_s", 1e-6 * flop / ms}};
+}
+
 }  // namespace
 
 Json BenchUpdate(const BenchOptions& options) {
@@ -188,6 +247,9 @@ Json BenchUpdate(const BenchOptions& options) {
   bf16.bf16_matmul = true;
   rl::Ddpg bf16_agent(kObs + kGoal, kObs + kGoal, kAction, bf16);
   methods["her bf16"] = BenchHer(options, data, bf16_agent);
+  // the same updates' matrix products alone, the ceiling of the two rows above
+  methods["her matmul limit"] = BenchMatmulLimit(options, false);
+  methods["her bf16 matmul limit"] = BenchMatmulLimit(options, true);
   // whole cycles of each method, relative to the same cycle of her
   RandomData expert(10);
   for (const std::string method : {"her", "goalgail", "cf-goalgail"}) {

@@ -18,7 +18,7 @@ void PrintEnvTable(const Json& j) {
 }
 
 void PrintUpdateTable(const Json& j) {
-  std::printf("%-18s %12s   %s\n", "method", "updates/s", "time split (ms per update)");
+  std::printf("%-22s %12s   %s\n", "method", "updates/s", "time split (ms per update)");
   for (const auto& [method, row] : j.at("methods").items()) {
     std::string split;
     for (const auto& [part, ms] : row.at("split_ms").items()) {
@@ -26,11 +26,11 @@ void PrintUpdateTable(const Json& j) {
       std::snprintf(buf, sizeof(buf), "%s %.3f  ", part.c_str(), ms.get<double>());
       split += buf;
     }
-    std::printf("%-18s %12.1f   %s\n", method.c_str(), row.at("updates_per_s").get<double>(),
+    std::printf("%-22s %12.1f   %s\n", method.c_str(), row.at("updates_per_s").get<double>(),
                 split.c_str());
   }
   for (const char* key : {"act_one_us", "act_torch_us"}) {
-    if (j.contains(key)) std::printf("%-18s %12.2f us\n", key, j.at(key).get<double>());
+    if (j.contains(key)) std::printf("%-22s %12.2f us\n", key, j.at(key).get<double>());
   }
 }
 

@@ -19,9 +19,14 @@ TEST(UpdateBenchTest, HerRowHasRatesAndSplit) {
   for (const char* phase : {"sampling", "batch_tensors", "actor", "critic", "targets"}) {
     EXPECT_GT(her.at("split_ms").at(phase).get<double>(), 0.0) << phase;
   }
-  for (const char* row : {"her bf16", "her cycle", "goalgail cycle", "cf-goalgail cycle"}) {
+  for (const char* row : {"her bf16", "her matmul limit", "her bf16 matmul limit", "her cycle",
+                          "goalgail cycle", "cf-goalgail cycle"}) {
     EXPECT_GT(result.at("methods").at(row).at("updates_per_s").get<double>(), 0.0) << row;
   }
+  // 5 forwards, 3 input-gradient and 2 weight-gradient passes of the 3 x 256 networks, batch 256:
+  // 256 x 1,378,816 multiply-adds
+  const double gflop = result.at("methods").at("her matmul limit").at("gflop_per_update");
+  EXPECT_NEAR(gflop, 0.7059, 1e-4);
   EXPECT_GT(result.at("act_one_us").get<double>(), 0.0);
   EXPECT_GT(result.at("act_torch_us").get<double>(), 0.0);
 }
