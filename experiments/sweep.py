@@ -9,10 +9,12 @@ each run is repeated once per variant with its keys set, in <run dir>-<name>; th
 plain run dir) and "root" (where run dirs go). Each
 (task, count, seed) gets its demos recorded once under <root>/demos/ and shared by all methods,
 so both methods see the same demonstrations. A finished run is skipped, an interrupted one is
-resumed from its checkpoint, so the sweep can be stopped and started again at any time.
+resumed from its checkpoint, so the sweep can be stopped and started again at any time. Configs
+may share a root (Fig. 7's 10-demo runs are Fig. 4's); one sweep runs in a root at a time.
 """
 import argparse
 import csv
+import fcntl
 import itertools
 import json
 import os
@@ -66,6 +68,15 @@ def main():
             not all(isinstance(v, dict) for v in variants.values()):
         sys.exit(f"sweep: {args.config}: \"variants\" must be a non-empty object of "
                  "{name: {key: value}}")
+
+    # one sweep per root at a time: two would train the same run dirs at once
+    if not args.dry_run:
+        os.makedirs(root, exist_ok=True)
+        lock = open(os.path.join(root, ".sweep.lock"), "w")
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            sys.exit(f"sweep: another sweep is running in {root} (it holds {lock.name})")
 
     # demos once per (task, count, seed), shared by every method
     for task, count, seed in itertools.product(tasks, counts, seeds):

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The sweep runner records shared demos, runs every job (each variant with its keys set), and on a
-# second call skips finished runs.
+# second call skips finished runs; a sweep in a root where another runs is refused.
 # Usage: sweep_test.sh PYTHON SOURCE_DIR CFGAIL_BINARY
 set -euo pipefail
 python=$1 src=$2 cfgail=$3
@@ -21,4 +21,11 @@ for m in goalgail cf-goalgail; do
 done
 "$python" "$src/experiments/sweep.py" "$src/experiments/tiny_sweep.json" --cfgail "$cfgail" > second.txt
 [ "$(grep -c '^done' second.txt)" -eq 4 ] || { echo "finished runs were not skipped"; cat second.txt; exit 1; }
+# a second sweep in a root where one runs is refused
+"$python" -c 'import fcntl, subprocess, sys
+lock = open("runs/tiny/.sweep.lock", "w"); fcntl.flock(lock, fcntl.LOCK_EX)
+r = subprocess.run(sys.argv[1:], capture_output=True, text=True)
+sys.exit(0 if r.returncode != 0 and "another sweep is running" in r.stderr else 1)' \
+  "$python" "$src/experiments/sweep.py" "$src/experiments/tiny_sweep.json" --cfgail "$cfgail" \
+  || { echo "a second sweep in the same root was not refused"; exit 1; }
 echo "sweep: 4 runs (2 methods x 2 variants), demos shared, variant keys set, finished runs skipped"
