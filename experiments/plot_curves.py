@@ -70,7 +70,7 @@ def save_figure(fig, out, header, rows):
     """Writes fig to the PNG `out` (no timestamp, so reruns give the same bytes) and rows to
     <out without .png>.csv under header."""
     fig.tight_layout()
-    fig.savefig(out, dpi=120, metadata={"Software": None})
+    fig.savefig(out, dpi=120, bbox_inches="tight", metadata={"Software": None})
     plt.close(fig)
     with open(out.rsplit(".", 1)[0] + ".csv", "w", newline="") as f:
         writer = csv.writer(f)
