@@ -6,7 +6,7 @@
 Every folder under RESULTS_DIR (default results/) with a config.json and a progress.csv is a run.
 Runs are grouped by their resolved config: task, number of demos, and a label made of the method
 and the variant keys (VARIANT_KEYS: sigma and source of the counterfactuals, policy input,
-reward, episodes and updates per cycle, bf16 matmuls) that differ from their defaults. It writes,
+reward, episodes and updates per cycle, batch size, bf16 matmuls) that differ from their defaults. It writes,
 per task, into FIGURES_DIR (default RESULTS_DIR/figures), each PNG with a CSV of what it plots:
   fig4_<task>.png      test success against env steps, the 10-demo groups (paper Fig. 4)
   fig5_<task>.png      distributions of D on expert, policy and counterfactual data (Fig. 5)
@@ -43,6 +43,7 @@ VARIANT_KEYS = {
     "reward": ("reward", "log-d", IMITATION),
     "episodes_per_cycle": ("episodes_per_cycle", 2, IMITATION + ["her"]),
     "updates_per_cycle": ("updates_per_cycle", 40, IMITATION + ["her"]),
+    "batch_size": ("batch_size", 256, IMITATION + ["her"]),
     "ddpg.bf16_matmul": ("bf16", False, IMITATION + ["her"]),
 }
 METHOD_ORDER = ["goalgail", "cf-goalgail", "her"]
