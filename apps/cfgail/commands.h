@@ -3,12 +3,14 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <string>
 
 namespace cfgail::app {
 
 void AddDemosCommand(CLI::App& app);
 void AddInspectCommand(CLI::App& app);
-void AddTrainCommand(CLI::App& app);
+// `command_line` (the whole call, as a shell would take it) is what run.json records
+void AddTrainCommand(CLI::App& app, const std::string& command_line);
 void AddEvalCommand(CLI::App& app);
 void AddBenchCommand(CLI::App& app);
 

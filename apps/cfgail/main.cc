@@ -2,9 +2,31 @@
 // model. Entry point: subcommands, and one error path (message on stderr, exit code 1).
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include "cfgail/core/error.h"
 #include "commands.h"
+
+namespace {
+
+// the call as one shell line: "cfgail" and each argument, quoted where a shell would split it
+std::string CommandLine(int argc, char** argv) {
+  std::string line = "cfgail";
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (!arg.empty() && arg.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                              "0123456789-_=.,/:+@%") == std::string::npos) {
+      line += " " + arg;
+      continue;
+    }
+    line += " '";
+    for (const char c : arg) line += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    line += "'";
+  }
+  return line;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -15,7 +37,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   cfgail::app::AddDemosCommand(app);
   cfgail::app::AddInspectCommand(app);
-  cfgail::app::AddTrainCommand(app);
+  cfgail::app::AddTrainCommand(app, CommandLine(argc, argv));
   cfgail::app::AddEvalCommand(app);
   cfgail::app::AddBenchCommand(app);
   try {

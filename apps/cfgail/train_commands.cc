@@ -58,7 +58,7 @@ std::string PlotCurve(const std::filesystem::path& run_dir, const std::string& l
 
 }  // namespace
 
-void AddTrainCommand(CLI::App& app) {
+void AddTrainCommand(CLI::App& app, const std::string& command_line) {
   auto* cmd = app.add_subcommand(
       "train",
       "Train a policy (her | goalgail | cf-goalgail) into a run directory, or --resume one.\n"
@@ -84,15 +84,13 @@ void AddTrainCommand(CLI::App& app) {
   cmd->add_option("--resume", args->resume, "Continue the run in this directory from its checkpoint");
   cmd->add_option("--stop-after", args->stop_after, "Stop after this many epochs of this call");
   cmd->add_flag("--quiet", args->quiet, "No progress line");
-  cmd->callback([args, cmd] {
+  cmd->callback([args, cmd, command_line] {
     std::unique_ptr<train::Trainer> trainer;
     std::filesystem::path run_dir;
     if (!args->resume.empty()) {
       run_dir = args->resume;
       trainer = train::Trainer::Resume(run_dir, cmd->count("--epochs") ? args->epochs : 0);
-      trainer->RecordResume("cfgail train --resume " + run_dir.string() +
-                            (cmd->count("--epochs") ? " --epochs " + std::to_string(args->epochs)
-                                                    : std::string()));
+      trainer->RecordResume(command_line);
       std::fprintf(stderr, "resuming %s at epoch %d of %d\n", run_dir.c_str(),
                    trainer->EpochsDone(), trainer->Config().epochs);
     } else {
@@ -103,7 +101,7 @@ void AddTrainCommand(CLI::App& app) {
                                   : std::filesystem::path(args->run);
       // the hyperparameters as a table at start
       std::fprintf(stderr, "run %s\n%s\n", run_dir.c_str(), config.ToJson().dump(2).c_str());
-      trainer = train::Trainer::Create(config, run_dir, "cfgail train");
+      trainer = train::Trainer::Create(config, run_dir, command_line);
     }
     trainer->Train(args->stop_after, args->quiet);
     const std::string curve = PlotCurve(

@@ -101,6 +101,14 @@ TEST(CliTest, TrainResumeEval) {
   r = RunCli("eval " + run.string() + " --episodes 2 --json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(Json::parse(r.output.substr(r.output.rfind('{')))["epoch"], 3);
+  // run.json holds each call's whole command line
+  std::ifstream run_json(run / "run.json");
+  const Json calls = Json::parse(run_json);
+  EXPECT_EQ(calls["command"], "cfgail train --env FetchReach --method cf-goalgail --epochs 2 "
+                              "--stop-after 1 --run " + run.string() + " " + small);
+  ASSERT_EQ(calls["resumes"].size(), 2u);
+  EXPECT_EQ(calls["resumes"][1]["command"],
+            "cfgail train --resume " + run.string() + " --epochs 3 --quiet");
 }
 
 }  // namespace
