@@ -24,7 +24,8 @@ void PolyakUpdate(const torch::nn::Module& source, torch::nn::Module& target, do
 // Forward of a Linear/activation Sequential with its hidden layers' matmuls in bfloat16 (CPU
 // autocast: float32 weights are cast per call, products accumulate in float32) and the last
 // Linear layer and what follows it in float32, so outputs keep float32 resolution. Autograd flows
-// through it. 1.3-1.5x faster DDPG updates than float32 on this AVX512-BF16 CPU (cfgail bench update). [B, in] -> [B, out] float32
+// through it. DDPG updates ran 1.3-1.5x faster than float32 on an AVX512-BF16 CPU (`cfgail bench
+// update`, rows "her" and "her bf16"). [B, in] -> [B, out] float32
 torch::Tensor ForwardBf16(torch::nn::Sequential& net, const torch::Tensor& x);
 
 // Sets LibTorch's intra-op threads and, when LibTorch runs on OpenBLAS, OpenBLAS's own pool (which

@@ -28,7 +28,7 @@ struct DdpgConfig {
   double clip_target_high = 0.0;  // in the same units: 0 for rewards <= 0, 1 for rewards in [0, 1]
   double bc_weight = 0.0;    // weight of the behaviour-cloning term on expert data (0 = off)
   // hidden-layer matmuls of the updates in bfloat16 (nn::ForwardBf16; float32 weights, Adam and
-  // output layers): 1.3-1.5x faster updates here (cfgail bench update); rollouts stay float32. Off by default.
+  // output layers; speed measured there); rollouts stay float32. Off by default.
   bool bf16_matmul = false;
 
   void Validate() const;  // throws Error on a bad value
