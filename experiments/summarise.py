@@ -1,9 +1,9 @@
 #!/usr/bin/python3
 """A markdown table of groups of cfgail runs: per group the final test success (mean +- std over
 runs), the mean over epochs (area under the success curve), the env steps at which the mean curve
-first reaches 0.5 and 0.9, wall time per run, and a Welch t-test p-value of each group's final
-success against the first group's; where every run has an eval.json of its last epoch (`cfgail
-eval`), also the evaluated success and its p-value.
+first reaches 0.5 and 0.9, wall time per run and in all, and a Welch t-test p-value of each
+group's final success against the first group's; where every run has an eval.json of its last
+epoch (`cfgail eval`), also the evaluated success and its p-value.
 
     summarise.py LABEL=RUN[,RUN...] ... [--out SUMMARY.md]
 """
@@ -90,8 +90,9 @@ def summary_lines(groups):
     """The markdown table (a list of lines) of [(label, [run, ...])] groups; p-values are against
     the first group's final (and evaluated) success."""
     lines = ["| group | runs | epochs | final success | mean success (AUC) | steps to 0.5 | "
-             "steps to 0.9 | wall time per run | p vs first | evaluated success | p vs first |",
-             "|---" * 11 + "|"]
+             "steps to 0.9 | wall time per run | wall time in all | p vs first | evaluated success | "
+             "p vs first |",
+             "|---" * 12 + "|"]
     first_final = first_eval = None
     for label, runs in groups:
         tables = [read_progress(r) for r in runs]
@@ -104,6 +105,8 @@ def summary_lines(groups):
         curve = [sum(s[e] for s in success) / len(success) for e in range(epochs)]
         auc = mean_std([sum(s) / len(s) for s in success])
         wall = mean_std([t[epochs - 1]["wall_s"] / 60 for t in tables])
+        # the compute the group took: every run to its own last epoch
+        hours = sum(t[-1]["wall_s"] for t in tables) / 3600
         fm, fs = mean_std(final)
         first_final = first_final if first_final is not None else final
         # the last checkpoint's evaluation (more episodes than one epoch's test), when all have it
@@ -117,7 +120,7 @@ def summary_lines(groups):
             first_eval = evaluated
         lines.append(f"| {label} | {len(tables)} | {epochs} | {fm:.2f} +- {fs:.2f} | "
                      f"{auc[0]:.2f} +- {auc[1]:.2f} | {first_reach(steps, curve, 0.5)} | "
-                     f"{first_reach(steps, curve, 0.9)} | {wall[0]:.0f} min | "
+                     f"{first_reach(steps, curve, 0.9)} | {wall[0]:.0f} min | {hours:.1f} h | "
                      f"{p_text(final, first_final)} | {eval_text} | "
                      f"{p_text(evaluated, first_eval)} |")
     return lines

@@ -8,21 +8,22 @@ python=$1 src=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-# summarise.py: two runs per group, 3 epochs of 1,000 env steps
+# summarise.py: two runs per group, 3 epochs of 1,000 env steps and 10 minutes
 fixture() {  # dir, success at epochs 1..3
   mkdir -p "$work/$1"
   { echo "epoch,env_steps,wall_s,test/success_rate"
-    echo "1,1000,60,$2"; echo "2,2000,120,$3"; echo "3,3000,180,$4"; } > "$work/$1/progress.csv"
+    echo "1,1000,600,$2"; echo "2,2000,1200,$3"; echo "3,3000,1800,$4"; } > "$work/$1/progress.csv"
 }
 fixture a1 0.0 0.4 0.8; fixture a2 0.2 0.6 1.0
 fixture b1 0.0 0.2 0.4; fixture b2 0.0 0.0 0.2
 table=$("$python" "$src/experiments/summarise.py" "A=$work/a1,$work/a2" "B=$work/b1,$work/b2")
 echo "$table"
-# A: final 0.9 +- 0.1, AUC mean of (0.4, 0.6) = 0.50 +- 0.10, mean curve 0.1 0.5 0.9
-echo "$table" | grep -q "| A | 2 | 3 | 0.90 +- 0.10 | 0.50 +- 0.10 | 2,000 | 3,000 | 3 min | - | - | - |"
+# A: final 0.9 +- 0.1, AUC mean of (0.4, 0.6) = 0.50 +- 0.10, mean curve 0.1 0.5 0.9, 30 min
+# per run and 1.0 h for both
+echo "$table" | grep -q "| A | 2 | 3 | 0.90 +- 0.10 | 0.50 +- 0.10 | 2,000 | 3,000 | 30 min | 1.0 h | - | - | - |"
 # B: final 0.3 +- 0.1, AUC (0.2, 0.0667) -> 0.13 +- 0.07, never 0.5; Welch t = 4.243 with
 # 2 degrees of freedom: two-sided p = 0.0513
-echo "$table" | grep -q "| B | 2 | 3 | 0.30 +- 0.10 | 0.13 +- 0.07 | never | never | 3 min | 0.051 | - | - |"
+echo "$table" | grep -q "| B | 2 | 3 | 0.30 +- 0.10 | 0.13 +- 0.07 | never | never | 30 min | 1.0 h | 0.051 | - | - |"
 "$python" "$src/experiments/plot_curves.py" --out "$work/c1.png" "A=$work/a1,$work/a2" "B=$work/b1"
 "$python" "$src/experiments/plot_curves.py" --out "$work/c2.png" "A=$work/a1,$work/a2" "B=$work/b1"
 cmp "$work/c1.png" "$work/c2.png"
@@ -57,8 +58,8 @@ cat "$summary"
 # the 10-demo table: goalgail first; cf-goalgail final 0.9 vs 0.5 (t = 2.828, df 2: p = 0.106),
 # evaluated 0.75 vs 0.45 (t = 4.243, df 2: p = 0.051); the variant and her after them
 grep -q "^## FetchPush, 10 demos" "$summary"
-grep -q "| goalgail | 2 | 2 | 0.50 +- 0.10 | 0.30 +- 0.05 | 2,000 | never | 2 min | - | 0.45 +- 0.05 (100 ep.) | - |" "$summary"
-grep -q "| cf-goalgail | 2 | 2 | 0.90 +- 0.10 | 0.50 +- 0.05 | 2,000 | 2,000 | 2 min | 0.106 | 0.75 +- 0.05 (100 ep.) | 0.051 |" "$summary"
+grep -q "| goalgail | 2 | 2 | 0.50 +- 0.10 | 0.30 +- 0.05 | 2,000 | never | 2 min | 0.1 h | - | 0.45 +- 0.05 (100 ep.) | - |" "$summary"
+grep -q "| cf-goalgail | 2 | 2 | 0.90 +- 0.10 | 0.50 +- 0.05 | 2,000 | 2,000 | 2 min | 0.1 h | 0.106 | 0.75 +- 0.05 (100 ep.) | 0.051 |" "$summary"
 grep -q "| cf-goalgail sigma=0.1 | 1 |" "$summary"
 grep -q "| her | 1 |" "$summary"
 grep -q "^## FetchPush, 5 demos" "$summary"
