@@ -1,7 +1,7 @@
 // BenchEnv: env steps/s of each Fetch task with its scripted expert acting, beside the limit of
 // 20 raw mj_step calls from the very states the env stepped from, measured in the same run.
-// Only Step is timed: Reset, the expert's Act (the Slide expert's strike planning included) and
-// the snapshots taken for the limit are not.
+// Only Step and the raw calls are timed, one step after the other: Reset, the expert's Act (the
+// Slide expert's strike planning included) and the snapshots taken for the limit are not.
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
@@ -28,42 +28,41 @@ double Median(std::vector<double> v) {
   return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-// One measurement: env steps/s over whole episodes (at least one) for `seconds`, then the raw
-// limit from the states recorded before each step.
+// One measurement: env steps/s over whole episodes (at least one) for `seconds`, and the raw
+// limit from the state each step started from, timed right after that step so that both see
+// the same load of the machine.
 struct Rates {
   double env_steps_per_s;
   double limit_steps_per_s;
 };
 
 Rates MeasureOnce(env::FetchEnv& fetch, expert::Policy& expert, double seconds, uint64_t& seed) {
-  // expert episodes: time each Step, snapshot the state it starts from
-  std::vector<env::FetchEnv::Snapshot> states;
-  double step_time = 0.0;
-  const auto start = Clock::now();
-  while (states.empty() || Seconds(start) < seconds) {
-    env::GoalObservation obs = fetch.Reset(seed++);
-    expert.Reset();
-    for (int t = 0; t < fetch.MaxEpisodeSteps(); ++t) {
-      const std::vector<double> action = expert.Act(obs);
-      states.push_back(fetch.SaveSnapshot());
-      const auto step_start = Clock::now();
-      obs = fetch.Step(action).obs;
-      step_time += Seconds(step_start);
-    }
-  }
-  // the limit: n_substeps raw mj_step calls from each recorded state
   const mjModel* model = fetch.Model();
   mjData* data = fetch.Data();
   const int substeps = fetch.Task().n_substeps;
-  double raw_time = 0.0;
-  for (const auto& state : states) {
-    fetch.RestoreSnapshot(state);
-    const auto raw_start = Clock::now();
-    for (int i = 0; i < substeps; ++i) mj_step(model, data);
-    raw_time += Seconds(raw_start);
+  double step_time = 0.0, raw_time = 0.0;
+  int steps = 0;
+  const auto start = Clock::now();
+  while (steps == 0 || Seconds(start) < seconds) {
+    env::GoalObservation obs = fetch.Reset(seed++);
+    expert.Reset();
+    for (int t = 0; t < fetch.MaxEpisodeSteps(); ++t, ++steps) {
+      const std::vector<double> action = expert.Act(obs);
+      // the env step
+      const env::FetchEnv::Snapshot before = fetch.SaveSnapshot();
+      const auto step_start = Clock::now();
+      obs = fetch.Step(action).obs;
+      step_time += Seconds(step_start);
+      // the limit: n_substeps raw mj_step calls from the same state, then back to the episode
+      const env::FetchEnv::Snapshot after = fetch.SaveSnapshot();
+      fetch.RestoreSnapshot(before);
+      const auto raw_start = Clock::now();
+      for (int i = 0; i < substeps; ++i) mj_step(model, data);
+      raw_time += Seconds(raw_start);
+      fetch.RestoreSnapshot(after);
+    }
   }
-  const double n = static_cast<double>(states.size());
-  return {n / step_time, n / raw_time};
+  return {steps / step_time, steps / raw_time};
 }
 
 }  // namespace

@@ -174,32 +174,44 @@ Json BenchMethodCycle(const BenchOptions& options, const std::string& method, Ra
               {"scm_updates_per_cycle", method == "cf-goalgail" ? config.scm.updates_per_cycle : 0}};
 }
 
-// The matrix products of one DDPG update alone (FetchPush shapes, 3 x 256 hidden layers, batch
-// 256): the ceiling of an update that also does elementwise work, casts and Adam. Each product
-// is [m, k] x [k, n]; the hidden layers' products run in bfloat16 when `bf16` (as under
+// The matrix products of one DDPG update alone (FetchPush shapes, batch 256, the hidden widths
+// of `hidden`): the ceiling of an update that also does elementwise work, casts and Adam. Each
+// product is [m, k] x [k, n]; the hidden layers' products run in bfloat16 when `bf16` (as under
 // ddpg.bf16_matmul), the output layers' in float32.
 struct Matmul {
   int64_t m, k, n;
   bool bf16;
 };
 
-std::vector<Matmul> UpdateMatmuls(bool bf16) {
-  const int64_t h = 256, b = kBatch;
+std::vector<Matmul> UpdateMatmuls(const std::vector<int>& hidden, bool bf16) {
+  const int64_t b = kBatch;
   std::vector<Matmul> products;
-  // forward of a network in -> h -> h -> h -> out
+  // a network's layer widths in, hidden..., out: layer i maps widths[i] to widths[i + 1]; all
+  // but the last (output) layer run in bfloat16 under `bf16`
+  auto widths = [&](int64_t in, int64_t out) {
+    std::vector<int64_t> w{in};
+    w.insert(w.end(), hidden.begin(), hidden.end());
+    w.push_back(out);
+    return w;
+  };
   auto forward = [&](int64_t in, int64_t out) {
-    products.insert(products.end(), {{b, in, h, bf16}, {b, h, h, bf16}, {b, h, h, bf16},
-                                     {b, h, out, false}});
+    const auto w = widths(in, out);
+    const int last = static_cast<int>(w.size()) - 2;
+    for (int i = 0; i <= last; ++i) products.push_back({b, w[i], w[i + 1], bf16 && i < last});
   };
   // gradients of the layers' inputs, from the output back (to the network's input if asked)
   auto input_grads = [&](int64_t in, int64_t out, bool to_network_input) {
-    products.insert(products.end(), {{b, out, h, false}, {b, h, h, bf16}, {b, h, h, bf16}});
-    if (to_network_input) products.push_back({b, h, in, bf16});
+    const auto w = widths(in, out);
+    const int last = static_cast<int>(w.size()) - 2;
+    for (int i = last; i >= (to_network_input ? 0 : 1); --i) {
+      products.push_back({b, w[i + 1], w[i], bf16 && i < last});
+    }
   };
-  // gradients of the weights, dW = dY^T X
+  // gradients of the weights, dW = dY^T X, from the output back
   auto weight_grads = [&](int64_t in, int64_t out) {
-    products.insert(products.end(), {{out, b, h, false}, {h, b, h, bf16}, {h, b, h, bf16},
-                                     {h, b, in, bf16}});
+    const auto w = widths(in, out);
+    const int last = static_cast<int>(w.size()) - 2;
+    for (int i = last; i >= 0; --i) products.push_back({w[i + 1], b, w[i], bf16 && i < last});
   };
   const int64_t actor_in = kObs + kGoal, critic_in = kObs + kGoal + kAction;
   // actor step: pi(s), Q(s, pi(s)), dQ/da back through the critic, the actor's backward
@@ -212,8 +224,8 @@ std::vector<Matmul> UpdateMatmuls(bool bf16) {
 }
 
 // the 'matmul limit' rows: updates/s if an update were its matrix products only
-Json BenchMatmulLimit(const BenchOptions& options, bool bf16) {
-  const auto products = UpdateMatmuls(bf16);
+Json BenchMatmulLimit(const BenchOptions& options, const rl::DdpgConfig& config) {
+  const auto products = UpdateMatmuls(config.hidden, config.bf16_matmul);
   std::vector<std::pair<torch::Tensor, torch::Tensor>> operands;
   double flop = 0.0;
   for (const auto& p : products) {
@@ -248,8 +260,8 @@ Json BenchUpdate(const BenchOptions& options) {
   rl::Ddpg bf16_agent(kObs + kGoal, kObs + kGoal, kAction, bf16);
   methods["her bf16"] = BenchHer(options, data, bf16_agent);
   // the same updates' matrix products alone, the ceiling of the two rows above
-  methods["her matmul limit"] = BenchMatmulLimit(options, false);
-  methods["her bf16 matmul limit"] = BenchMatmulLimit(options, true);
+  methods["her matmul limit"] = BenchMatmulLimit(options, rl::DdpgConfig{});
+  methods["her bf16 matmul limit"] = BenchMatmulLimit(options, bf16);
   // whole cycles of each method, relative to the same cycle of her
   RandomData expert(10);
   for (const std::string method : {"her", "goalgail", "cf-goalgail"}) {
