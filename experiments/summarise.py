@@ -90,8 +90,8 @@ def summary_lines(groups):
     """The markdown table (a list of lines) of [(label, [run, ...])] groups; p-values are against
     the first group's final (and evaluated) success."""
     lines = ["| group | runs | epochs | final success | mean success (AUC) | steps to 0.5 | "
-             "steps to 0.9 | wall time per run | wall time in all | p vs first | evaluated success | "
-             "p vs first |",
+             "steps to 0.9 | wall time per run | wall time in all | p vs first | "
+             "evaluated success | p vs first |",
              "|---" * 12 + "|"]
     first_final = first_eval = None
     for label, runs in groups:

@@ -118,7 +118,9 @@ TEST(LearningTest, HerDdpgReachesPointMassGoals) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("point mass: success %.2f before, %.3f after %d epochs (%.1f s)\n", before,
               final_rate, epoch, seconds);
-  EXPECT_GE(final_rate, 0.9);  // the 30-epoch cap bounds the work; its time is only printed
+  EXPECT_GE(final_rate, 0.9);
+  // a bound on the work, not on wall-clock time (that lives in bench/): 16 epochs measured
+  EXPECT_LE(epoch, 24);
 }
 
 }  // namespace
