@@ -186,40 +186,35 @@ struct Matmul {
 std::vector<Matmul> UpdateMatmuls(const std::vector<int>& hidden, bool bf16) {
   const int64_t b = kBatch;
   std::vector<Matmul> products;
-  // a network's layer widths in, hidden..., out: layer i maps widths[i] to widths[i + 1]; all
-  // but the last (output) layer run in bfloat16 under `bf16`
+  // a network's layer widths in, hidden..., out: layer i maps w[i] to w[i + 1]; all but the last
+  // (output) layer run in bfloat16 under `bf16`
   auto widths = [&](int64_t in, int64_t out) {
     std::vector<int64_t> w{in};
     w.insert(w.end(), hidden.begin(), hidden.end());
     w.push_back(out);
     return w;
   };
-  auto forward = [&](int64_t in, int64_t out) {
-    const auto w = widths(in, out);
-    const int last = static_cast<int>(w.size()) - 2;
+  const auto actor = widths(kObs + kGoal, kAction), critic = widths(kObs + kGoal + kAction, 1);
+  const int last = static_cast<int>(hidden.size());  // the output layer's index
+  auto forward = [&](const std::vector<int64_t>& w) {
     for (int i = 0; i <= last; ++i) products.push_back({b, w[i], w[i + 1], bf16 && i < last});
   };
   // gradients of the layers' inputs, from the output back (to the network's input if asked)
-  auto input_grads = [&](int64_t in, int64_t out, bool to_network_input) {
-    const auto w = widths(in, out);
-    const int last = static_cast<int>(w.size()) - 2;
+  auto input_grads = [&](const std::vector<int64_t>& w, bool to_network_input) {
     for (int i = last; i >= (to_network_input ? 0 : 1); --i) {
       products.push_back({b, w[i + 1], w[i], bf16 && i < last});
     }
   };
   // gradients of the weights, dW = dY^T X, from the output back
-  auto weight_grads = [&](int64_t in, int64_t out) {
-    const auto w = widths(in, out);
-    const int last = static_cast<int>(w.size()) - 2;
+  auto weight_grads = [&](const std::vector<int64_t>& w) {
     for (int i = last; i >= 0; --i) products.push_back({w[i + 1], b, w[i], bf16 && i < last});
   };
-  const int64_t actor_in = kObs + kGoal, critic_in = kObs + kGoal + kAction;
   // actor step: pi(s), Q(s, pi(s)), dQ/da back through the critic, the actor's backward
-  forward(actor_in, kAction), forward(critic_in, 1), input_grads(critic_in, 1, true);
-  input_grads(actor_in, kAction, false), weight_grads(actor_in, kAction);
+  forward(actor), forward(critic), input_grads(critic, true);
+  input_grads(actor, false), weight_grads(actor);
   // critic step: pi'(s'), Q'(s', pi'(s')), Q(s, a), the critic's backward
-  forward(actor_in, kAction), forward(critic_in, 1), forward(critic_in, 1);
-  input_grads(critic_in, 1, false), weight_grads(critic_in, 1);
+  forward(actor), forward(critic), forward(critic);
+  input_grads(critic, false), weight_grads(critic);
   return products;
 }
 
