@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "cfgail/core/json.h"
 
@@ -66,13 +67,29 @@ TEST(CliTest, DemosThenInspect) {
 }
 
 TEST(CliTest, BadInputIsAClearError) {
-  ExpectFailure("demos --env FetchJump --episodes 2 --out " + Fresh("x").string(), "FetchJump");
-  EXPECT_FALSE(fs::exists(Fresh("neg")));
-  ExpectFailure("demos --env FetchReach --episodes -2 --out " + Fresh("neg").string(), "episodes");
-  EXPECT_FALSE(fs::exists(Fresh("neg")));
+  // each failing call leaves no output behind (paths made once: Fresh() empties them)
+  const fs::path jump = Fresh("jump"), neg = Fresh("neg"), ppo = Fresh("ppo");
+  ExpectFailure("demos --env FetchJump --episodes 2 --out " + jump.string(), "FetchJump");
+  EXPECT_FALSE(fs::exists(jump));
+  ExpectFailure("demos --env FetchReach --episodes -2 --out " + neg.string(), "episodes");
+  EXPECT_FALSE(fs::exists(neg));
   ExpectFailure("inspect /nonexistent/cfgail_dataset", "/nonexistent/cfgail_dataset");
-  ExpectFailure("train --method ppo --run " + Fresh("ppo").string(), "ppo");
-  EXPECT_FALSE(fs::exists(Fresh("ppo")));
+  ExpectFailure("train --method ppo --run " + ppo.string(), "ppo");
+  EXPECT_FALSE(fs::exists(ppo));
+  ExpectFailure("train --env FetchJump --run " + jump.string(), "FetchJump");
+  EXPECT_FALSE(fs::exists(jump));
+  // a start that fails after making the run directory removes what it made, and only that
+  const fs::path no_demos = Fresh("no_demos");
+  ExpectFailure("train --env FetchReach --demos /nonexistent/cfgail_demos --run " +
+                    no_demos.string(), "/nonexistent/cfgail_demos");
+  EXPECT_FALSE(fs::exists(no_demos));
+  fs::create_directories(no_demos);
+  std::ofstream(no_demos / "notes.txt") << "kept\n";
+  ExpectFailure("train --env FetchReach --demos /nonexistent/cfgail_demos --run " +
+                    no_demos.string(), "/nonexistent/cfgail_demos");
+  std::vector<fs::path> left;
+  for (const fs::directory_entry& e : fs::directory_iterator(no_demos)) left.push_back(e.path());
+  EXPECT_EQ(left, std::vector<fs::path>{no_demos / "notes.txt"});
   ExpectFailure("train --env FetchReach --epochs 0 --run " + Fresh("zero").string(), "epochs");
   ExpectFailure("train --set ddpg.gama=0.9 --run " + Fresh("typo").string(), "gama");
   ExpectFailure("train --resume /nonexistent/cfgail_run", "not a cfgail run");

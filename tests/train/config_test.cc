@@ -50,6 +50,8 @@ TEST(TrainConfigTest, JsonRoundTrip) {
 
 TEST(TrainConfigTest, BadValuesNameTheKey) {
   ExpectErrorMentions([] { ParseMethod("ppo"); }, "ppo");
+  ExpectErrorMentions([] { TrainConfig::FromJson({{"env", "FetchJump"}}).Validate(); },
+                      "FetchJump");
   ExpectErrorMentions([] { TrainConfig::FromJson({{"epochz", 3}}); }, "epochz");
   ExpectErrorMentions([] { TrainConfig::FromJson({{"epochs", -1}}).Validate(); }, "epochs");
   ExpectErrorMentions([] { TrainConfig::FromJson({{"epochs", "many"}}); }, "epochs");

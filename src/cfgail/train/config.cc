@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "cfgail/core/error.h"
+#include "cfgail/env/goal_env.h"
 
 namespace cfgail::train {
 namespace {
@@ -39,6 +40,12 @@ std::string MethodName(Method method) {
 }
 
 void TrainConfig::Validate() const {
+  const std::vector<std::string>& envs = env::EnvNames();
+  if (std::find(envs.begin(), envs.end(), env) == envs.end()) {
+    std::string valid;
+    for (const std::string& name : envs) valid += (valid.empty() ? "" : ", ") + name;
+    Require(false, "env", "one of " + valid, env);
+  }
   ParseMethod(method);
   gail::ParseRewardTransform(reward);
   Require(epochs > 0, "epochs", "a positive integer", epochs);

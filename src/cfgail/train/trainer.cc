@@ -2,10 +2,12 @@
 
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <sstream>
+#include <vector>
 
 #include "cfgail/core/error.h"
 #include "cfgail/core/files.h"
@@ -42,6 +44,16 @@ enum SeedStream : uint64_t {
   kNormaliser,
   kLogging,
 };
+
+// the entries of dir, none when it does not exist
+std::vector<fs::path> Entries(const fs::path& dir) {
+  std::vector<fs::path> entries;
+  std::error_code missing;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, missing)) {
+    entries.push_back(e.path());
+  }
+  return entries;
+}
 
 // row[<prefix>_mean], row[<prefix>_std] of values, when there are any
 void SetMeanStd(Metrics& row, const std::string& prefix, const std::vector<float>& values) {
@@ -298,17 +310,29 @@ std::unique_ptr<Trainer> Trainer::Create(const TrainConfig& config, const fs::pa
                 run_dir.string() + " or choose another --run");
   }
   auto impl = std::make_unique<Impl>(config, run_dir);
-  fs::create_directories(run_dir / "rewards");
-  if (impl->config.UsesDemos()) {
-    impl->PrepareDemos();
-    impl->LoadExpertBuffer(true);
-    // Algorithm 1: SCM pretraining on D_E
-    impl->agent->PretrainScm(*impl->expert_buffer);
+  // a start that fails (bad demos, NaN, interrupted pretraining) leaves run_dir as it found it
+  const bool existed = fs::exists(run_dir);
+  const std::vector<fs::path> before = Entries(run_dir);
+  try {
+    fs::create_directories(run_dir / "rewards");
+    if (impl->config.UsesDemos()) {
+      impl->PrepareDemos();
+      impl->LoadExpertBuffer(true);
+      // Algorithm 1: SCM pretraining on D_E
+      impl->agent->PretrainScm(*impl->expert_buffer);
+    }
+    WriteJsonFile(run_dir / "config.json", impl->config.ToJson());
+    WriteJsonFile(run_dir / "run.json", Json{{"commit", BuildCommit()}, {"command", command}});
+    impl->SaveCheckpoint();
+    WriteCsv(run_dir / "progress.csv", ProgressColumns(), {});
+  } catch (...) {
+    std::error_code ignored;
+    for (const fs::path& p : Entries(run_dir)) {
+      if (std::find(before.begin(), before.end(), p) == before.end()) fs::remove_all(p, ignored);
+    }
+    if (!existed) fs::remove(run_dir, ignored);
+    throw;
   }
-  WriteJsonFile(run_dir / "config.json", impl->config.ToJson());
-  WriteJsonFile(run_dir / "run.json", Json{{"commit", BuildCommit()}, {"command", command}});
-  impl->SaveCheckpoint();
-  WriteCsv(run_dir / "progress.csv", ProgressColumns(), {});
   return std::unique_ptr<Trainer>(new Trainer(std::move(impl)));
 }
 
