@@ -310,7 +310,7 @@ std::unique_ptr<Trainer> Trainer::Create(const TrainConfig& config, const fs::pa
                 run_dir.string() + " or choose another --run");
   }
   auto impl = std::make_unique<Impl>(config, run_dir);
-  // a start that fails (bad demos, NaN, interrupted pretraining) leaves run_dir as it found it
+  // a start that fails (missing or bad demos, NaN in them) leaves run_dir as it found it
   const bool existed = fs::exists(run_dir);
   const std::vector<fs::path> before = Entries(run_dir);
   try {
