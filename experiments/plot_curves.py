@@ -62,7 +62,8 @@ def plot_groups(ax, groups, column):
     ax.set_xlabel("env steps")
     ax.set_ylabel(column)
     ax.grid(alpha=0.3)
-    ax.legend(loc="best")
+    # below the axes, so no curve is hidden behind it
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2, fontsize=8)
     return rows
 
 
