@@ -32,7 +32,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from plot_curves import plot_groups, read_progress, save_figure  # noqa: E402
-from summarise import mean_std, summary_lines  # noqa: E402
+from summarise import eval_success, mean_std, summary_lines  # noqa: E402
 
 # config keys that make a run a variant, with their defaults (train/config.h) and the methods
 # they apply to; a run differing in one is labelled by it, e.g. 'cf-goalgail sigma=0.1'
@@ -212,27 +212,36 @@ def figure_6(task, by_demos, out):
 
 
 def figure_7(task, by_demos, out):
-    """Final test success (mean, std over seeds) against the number of demos."""
+    """Success at the end of training (mean, std over seeds) against the number of demos: the
+    100-episode evaluations of the last checkpoints when every run has one, else the last
+    epoch's test episodes."""
     counts = sorted(c for c in by_demos if c > 0)
     if len(counts) < 2:
         return False
+    labels = ordered({l for c in counts for l in by_demos[c] if " " not in l})
+    runs = [r for c in counts for l in labels for r in by_demos[c].get(l, [])]
+    last = {r: read_progress(r)[-1] for r in runs}
+    evaluated = {r: eval_success(r, int(last[r]["epoch"])) for r in runs}
+    use_eval = all(evaluated.values())
+    final = {r: evaluated[r][0] if use_eval else last[r]["test/success_rate"] for r in runs}
     fig, ax = plt.subplots(figsize=(6, 4))
     rows = []
-    for label in ordered({l for c in counts for l in by_demos[c] if " " not in l}):
+    for label in labels:
         points = []
         for c in counts:
-            runs = by_demos[c].get(label)
-            if runs:
-                finals = [read_progress(r)[-1]["test/success_rate"] for r in runs]
-                m, s = mean_std(finals)
-                points.append((c, m, s, len(runs)))
+            group = by_demos[c].get(label)
+            if group:
+                m, s = mean_std([final[r] for r in group])
+                points.append((c, m, s, len(group)))
         xs, ms, ss, ns = (np.array(v) for v in zip(*points))
         ax.errorbar(xs, ms, yerr=ss, marker="o", capsize=3, label=label)
         rows += [(label, int(c), round(m, 6), round(s, 6), int(n)) for c, m, s, n in points]
     ax.set_xscale("log")
     ax.set_xticks(counts, [str(c) for c in counts])
     ax.set_xlabel("expert demonstrations")
-    ax.set_ylabel("final test success")
+    episodes = sorted({e[1] for e in evaluated.values()}) if use_eval else []
+    ax.set_ylabel(f"evaluated success ({'/'.join(map(str, episodes))} episodes)" if use_eval
+                  else "final test success")
     ax.set_title(f"{task}: success at the end of training")
     ax.grid(alpha=0.3)
     ax.legend()

@@ -67,12 +67,16 @@ for f in fig4_push fig5_push fig6_push fig7_push cf_quality_push ablation_push; 
   [ -s "$work/results/figures/$f.png" ] && [ -s "$work/results/figures/$f.csv" ] ||
     { echo "figures: $f.png/.csv missing" >&2; exit 1; }
 done
-# Fig. 7 points: goalgail 0.3 at 5 demos, 0.5 +- 0.1 at 10
+# Fig. 7 points, from the evaluations: goalgail 0.3 at 5 demos, 0.45 +- 0.05 at 10
 grep -q "^goalgail,5,0.3,0.0,1" "$work/results/figures/fig7_push.csv"
-grep -q "^goalgail,10,0.5,0.1,2" "$work/results/figures/fig7_push.csv"
+grep -q "^goalgail,10,0.45,0.05,2" "$work/results/figures/fig7_push.csv"
 # a second run writes the same bytes
 cp -r "$work/results/figures" "$work/first" && cp "$summary" "$work/first.md"
 "$python" "$src/experiments/figures.py" "$work/results"
 diff -r "$work/first" "$work/results/figures"
 cmp "$work/first.md" "$summary"
+# with one run unevaluated, Fig. 7 uses every run's last test epoch instead: 0.5 +- 0.1 at 10
+rm "$work/results/goalgail/push-d5-s0/eval.json"
+"$python" "$src/experiments/figures.py" "$work/results"
+grep -q "^goalgail,10,0.5,0.1,2" "$work/results/figures/fig7_push.csv"
 echo "figures: table and figures reproduced from the fixture"
