@@ -14,11 +14,14 @@ namespace cfgail::train {
 namespace {
 namespace fs = std::filesystem;
 
-// a small but complete run: every part of the method runs, in seconds
-TrainConfig TinyConfig(const std::string& method) {
+// a small but complete run: every part of the method runs, in seconds. `variant` is a method
+// name, or "<method>+<policy_input>" (cf-goalgail with the policy on the motivator alone)
+TrainConfig TinyConfig(const std::string& variant) {
   TrainConfig c;
   c.env = "FetchReach";
-  c.method = method;
+  const size_t plus = variant.find('+');
+  c.method = variant.substr(0, plus);
+  if (plus != std::string::npos) c.policy_input = variant.substr(plus + 1);
   c.seed = 7;
   c.epochs = 3;
   c.cycles = 2;
@@ -98,10 +101,13 @@ TEST_P(ResumeTest, StopAndResumeGivesTheSameRun) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Methods, ResumeTest, ::testing::Values("her", "goalgail", "cf-goalgail"),
+INSTANTIATE_TEST_SUITE_P(Methods, ResumeTest, ::testing::Values("her", "goalgail", "cf-goalgail",
+                                                         "cf-goalgail+motivator"),
                          [](const auto& info) {
                            std::string n = info.param;
-                           std::replace(n.begin(), n.end(), '-', '_');
+                           for (char& ch : n) {
+                             if (ch == '-' || ch == '+') ch = '_';
+                           }
                            return n;
                          });
 
