@@ -20,7 +20,18 @@ import json
 import os
 import subprocess
 import sys
+import threading
+import time
 from concurrent.futures import ThreadPoolExecutor
+
+_say_lock = threading.Lock()
+
+
+def say(text):
+    """Prints one whole line (the pool's threads would interleave print's pieces)."""
+    with _say_lock:
+        sys.stdout.write(text + "\n")
+        sys.stdout.flush()
 
 
 def epochs_done(run_dir):
@@ -39,7 +50,7 @@ def as_flags(keys):
 
 def run(command, log_path, dry_run):
     """Runs one command with its output in log_path; returns its exit code."""
-    print(" ".join(command), flush=True)
+    say(" ".join(command))
     if dry_run:
         return 0
     with open(log_path, "a") as log:
@@ -96,7 +107,7 @@ def main():
         suffix = f"-{variant}" if variant else ""
         run_dir = os.path.join(root, f"{task}-{method}-{count}demos-s{seed}{suffix}")
         if epochs_done(run_dir) >= epochs:
-            print(f"done     {run_dir}")
+            say(f"done     {run_dir}")
             continue
         if os.path.exists(os.path.join(run_dir, "config.json")):
             cmd = [args.cfgail, "train", "--resume", run_dir]
@@ -106,8 +117,20 @@ def main():
                    "--epochs", str(epochs), "--demos", demos, "--run", run_dir] + overrides \
                 + as_flags(variants[variant])
         jobs.append((cmd, run_dir + ".log"))
+    # each run's end as "[k/n] finished <run dir> after <minutes> min"
+    ended = itertools.count(1)
+
+    def train(job):
+        start = time.monotonic()
+        code = run(job[0], job[1], args.dry_run)
+        if not args.dry_run:
+            status = "finished" if code == 0 else f"failed (exit {code})"
+            say(f"[{next(ended)}/{len(jobs)}] {status} {job[1][:-len('.log')]} after "
+                f"{(time.monotonic() - start) / 60:.0f} min")
+        return code
+
     with ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        codes = list(pool.map(lambda j: run(j[0], j[1], args.dry_run), jobs))
+        codes = list(pool.map(train, jobs))
     failed = [j[1] for j, c in zip(jobs, codes) if c != 0]
     if failed:
         sys.exit("sweep: failed runs, see " + ", ".join(failed))
