@@ -2,7 +2,6 @@
 
 #include <vector>
 
-#include "cfgail/core/error.h"
 #include "cfgail/env/goal_env.h"
 
 namespace cfgail::env {
@@ -43,13 +42,8 @@ std::vector<FetchTask> MakePresets() {
 }  // namespace
 
 const FetchTask& FetchTaskByName(const std::string& name) {
-  static const std::vector<FetchTask> kPresets = MakePresets();
-  for (const FetchTask& task : kPresets) {
-    if (task.name == name) return task;
-  }
-  std::string valid;
-  for (const std::string& n : EnvNames()) valid += (valid.empty() ? "" : ", ") + n;
-  throw Error("unknown env name '" + name + "'; valid names: " + valid);
+  static const std::vector<FetchTask> kPresets = MakePresets();  // in EnvNames() order
+  return kPresets.at(EnvIndex(name));
 }
 
 }  // namespace cfgail::env

@@ -1,7 +1,9 @@
 #include "cfgail/env/goal_env.h"
 
+#include <algorithm>
 #include <cmath>
 
+#include "cfgail/core/error.h"
 #include "cfgail/env/fetch_env.h"
 
 namespace cfgail::env {
@@ -35,6 +37,15 @@ const std::vector<std::string>& EnvNames() {
   static const std::vector<std::string> kNames = {"FetchReach", "FetchPush", "FetchPickAndPlace",
                                                   "FetchSlide"};
   return kNames;
+}
+
+size_t EnvIndex(const std::string& name) {
+  const std::vector<std::string>& names = EnvNames();
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it != names.end()) return static_cast<size_t>(it - names.begin());
+  std::string valid;
+  for (const std::string& n : names) valid += (valid.empty() ? "" : ", ") + n;
+  throw Error("unknown env name '" + name + "'; valid names: " + valid);
 }
 
 std::unique_ptr<GoalEnv> MakeEnv(const std::string& name) {

@@ -55,6 +55,8 @@ bool GoalReached(const double* achieved, const double* desired, int goal_dim, do
 
 // The task names MakeEnv accepts: FetchReach, FetchPush, FetchPickAndPlace, FetchSlide.
 const std::vector<std::string>& EnvNames();
+// The index of name in EnvNames(); throws Error listing them for an unknown name.
+size_t EnvIndex(const std::string& name);
 // Builds the named task; throws Error listing EnvNames() for an unknown name.
 std::unique_ptr<GoalEnv> MakeEnv(const std::string& name);
 

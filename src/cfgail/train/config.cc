@@ -40,12 +40,7 @@ std::string MethodName(Method method) {
 }
 
 void TrainConfig::Validate() const {
-  const std::vector<std::string>& envs = env::EnvNames();
-  if (std::find(envs.begin(), envs.end(), env) == envs.end()) {
-    std::string valid;
-    for (const std::string& name : envs) valid += (valid.empty() ? "" : ", ") + name;
-    Require(false, "env", "one of " + valid, env);
-  }
+  env::EnvIndex(env);  // throws for an unknown env name
   ParseMethod(method);
   gail::ParseRewardTransform(reward);
   Require(epochs > 0, "epochs", "a positive integer", epochs);
