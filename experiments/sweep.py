@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Runs every training run of a figure config, `jobs` processes at a time, resumably.
 
-    sweep.py experiments/fig4.json [--jobs 2] [--cfgail build/apps/cfgail/cfgail] [--dry-run]
+    sweep.py experiments/fig4.json [more configs...] [--jobs 2] [--cfgail build/apps/cfgail/cfgail]
+             [--dry-run]
 
 A config lists "tasks", "methods", "num_demos" (counts), "seeds", "epochs", an optional "set"
 ({key: value} passed as --set key=value to every run), optional "variants" ({name: {key: value}}:
@@ -11,6 +12,8 @@ plain run dir) and "root" (where run dirs go). Each
 so both methods see the same demonstrations. A finished run is skipped, an interrupted one is
 resumed from its checkpoint, so the sweep can be stopped and started again at any time. Configs
 may share a root (Fig. 7's 10-demo runs are Fig. 4's); one sweep runs in a root at a time.
+Several configs make one queue, in the order given (a run dir two configs name runs once, as the
+first names it), so a core that the first config's last runs leave free starts the next's.
 """
 import argparse
 import csv
@@ -57,40 +60,32 @@ def run(command, log_path, dry_run):
         return subprocess.call(command, stdout=log, stderr=subprocess.STDOUT)
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("config", help="figure config JSON")
-    parser.add_argument("--jobs", type=int, default=2, help="training processes at once")
-    parser.add_argument("--cfgail", default="build/apps/cfgail/cfgail", help="the cfgail binary")
-    parser.add_argument("--dry-run", action="store_true", help="print the commands only")
-    args = parser.parse_args()
+def load_config(path):
+    """A figure config, checked: its keys and "variants" ({name: {key: value}}, default {"": {}})."""
     try:
-        with open(args.config) as f:
+        with open(path) as f:
             cfg = json.load(f)
-        tasks, methods, counts, seeds = (cfg[k] for k in ("tasks", "methods", "num_demos", "seeds"))
-        epochs, root = int(cfg["epochs"]), cfg["root"]
-    except (OSError, ValueError, KeyError) as e:
-        sys.exit(f"sweep: {args.config}: {e}")
-    if args.jobs < 1:
-        sys.exit("sweep: --jobs must be positive")
-    overrides = as_flags(cfg.get("set", {}))
-    variants = cfg.get("variants", {"": {}})
+        missing = [k for k in ("tasks", "methods", "num_demos", "seeds", "epochs", "root")
+                   if k not in cfg]
+        if missing:
+            sys.exit(f"sweep: {path}: missing keys {', '.join(missing)}")
+        cfg["epochs"] = int(cfg["epochs"])
+    except (OSError, ValueError, TypeError) as e:
+        sys.exit(f"sweep: {path}: {e}")
+    cfg.setdefault("variants", {"": {}})
+    variants = cfg["variants"]
     if not isinstance(variants, dict) or not variants or \
             not all(isinstance(v, dict) for v in variants.values()):
-        sys.exit(f"sweep: {args.config}: \"variants\" must be a non-empty object of "
+        sys.exit(f"sweep: {path}: \"variants\" must be a non-empty object of "
                  "{name: {key: value}}")
+    return cfg
 
-    # one sweep per root at a time: two would train the same run dirs at once
-    if not args.dry_run:
-        os.makedirs(root, exist_ok=True)
-        lock = open(os.path.join(root, ".sweep.lock"), "w")
-        try:
-            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError:
-            sys.exit(f"sweep: another sweep is running in {root} (it holds {lock.name})")
 
-    # demos once per (task, count, seed), shared by every method
-    for task, count, seed in itertools.product(tasks, counts, seeds):
+def record_demos(cfg, args):
+    """Demos once per (task, count, seed) of a config, under <root>/demos/, shared by every
+    method."""
+    root = cfg["root"]
+    for task, count, seed in itertools.product(cfg["tasks"], cfg["num_demos"], cfg["seeds"]):
         demos = os.path.join(root, "demos", f"{task}-{count}-s{seed}")
         if not os.path.exists(os.path.join(demos, "data", "main_data.hdf5")):
             os.makedirs(os.path.dirname(demos), exist_ok=True)
@@ -99,13 +94,21 @@ def main():
             if run(cmd, demos + ".log", args.dry_run) != 0:
                 sys.exit(f"sweep: recording {demos} failed (see {demos}.log)")
 
-    # every run, seed by seed (so each seed's methods finish together and can be committed as a
-    # comparable pair): skip when finished, resume when started, else start
+
+def training_jobs(cfg, args, queued):
+    """A config's unfinished runs as (command, log path), seed by seed (so each seed's methods
+    finish together and can be committed as a comparable pair): a run already in `queued` (the
+    run dirs of earlier configs) or finished is skipped, a started one resumed, else started."""
+    root, epochs = cfg["root"], cfg["epochs"]
+    overrides = as_flags(cfg.get("set", {}))
     jobs = []
-    for seed, task, count, method, variant in itertools.product(seeds, tasks, counts, methods,
-                                                                 variants):
+    for seed, task, count, method, variant in itertools.product(
+            cfg["seeds"], cfg["tasks"], cfg["num_demos"], cfg["methods"], cfg["variants"]):
         suffix = f"-{variant}" if variant else ""
         run_dir = os.path.join(root, f"{task}-{method}-{count}demos-s{seed}{suffix}")
+        if run_dir in queued:
+            continue
+        queued.add(run_dir)
         if epochs_done(run_dir) >= epochs:
             say(f"done     {run_dir}")
             continue
@@ -115,8 +118,44 @@ def main():
             demos = os.path.join(root, "demos", f"{task}-{count}-s{seed}")
             cmd = [args.cfgail, "train", "--env", task, "--method", method, "--seed", str(seed),
                    "--epochs", str(epochs), "--demos", demos, "--run", run_dir] + overrides \
-                + as_flags(variants[variant])
+                + as_flags(cfg["variants"][variant])
         jobs.append((cmd, run_dir + ".log"))
+    return jobs
+
+
+def lock_root(root):
+    """Holds <root>/.sweep.lock for the sweep's life: two sweeps would train the same run dirs at
+    once."""
+    os.makedirs(root, exist_ok=True)
+    lock = open(os.path.join(root, ".sweep.lock"), "w")
+    try:
+        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        sys.exit(f"sweep: another sweep is running in {root} (it holds {lock.name})")
+    return lock
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("configs", nargs="+", metavar="config",
+                        help="figure config JSON; several make one queue, in order")
+    parser.add_argument("--jobs", type=int, default=2, help="training processes at once")
+    parser.add_argument("--cfgail", default="build/apps/cfgail/cfgail", help="the cfgail binary")
+    parser.add_argument("--dry-run", action="store_true", help="print the commands only")
+    args = parser.parse_args()
+    configs = [load_config(path) for path in args.configs]
+    if args.jobs < 1:
+        sys.exit("sweep: --jobs must be positive")
+    # held (not read) until the sweep ends
+    locks = [] if args.dry_run else \
+        [lock_root(root) for root in dict.fromkeys(cfg["root"] for cfg in configs)]
+
+    # every config's demos first, then one queue of their runs
+    for cfg in configs:
+        record_demos(cfg, args)
+    queued, jobs = set(), []
+    for cfg in configs:
+        jobs += training_jobs(cfg, args, queued)
     # each run's end as "[k/n] finished <run dir> after <minutes> min"
     ended = itertools.count(1)
 

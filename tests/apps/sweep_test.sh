@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The sweep runner records shared demos, runs every job (each variant with its keys set), and on a
-# second call skips finished runs; a sweep in a root where another runs is refused.
+# second call skips finished runs; several configs make one queue in which a run dir two of them
+# name runs once; a sweep in a root where another runs is refused.
 # Usage: sweep_test.sh PYTHON SOURCE_DIR CFGAIL_BINARY
 set -euo pipefail
 python=$1 src=$2 cfgail=$3
@@ -24,6 +25,15 @@ for m in goalgail cf-goalgail; do
 done
 "$python" "$src/experiments/sweep.py" "$src/experiments/tiny_sweep.json" --cfgail "$cfgail" > second.txt
 [ "$(grep -c '^done' second.txt)" -eq 4 ] || { echo "finished runs were not skipped"; cat second.txt; exit 1; }
+# a second config after the first: its seed-0 goalgail run is the first's (run once), seed 1 is new
+"$python" -c 'import json, sys
+cfg = json.load(open(sys.argv[1])); cfg.update(methods=["goalgail"], seeds=[0, 1]); del cfg["variants"]
+json.dump(cfg, open("more.json", "w"))' "$src/experiments/tiny_sweep.json"
+"$python" "$src/experiments/sweep.py" "$src/experiments/tiny_sweep.json" more.json --cfgail "$cfgail" > third.txt
+[ "$(grep -c '^done' third.txt)" -eq 4 ] && [ "$(grep -c "^$cfgail train " third.txt)" -eq 1 ] &&
+  grep -q '^\[1/1\] finished runs/tiny/FetchReach-goalgail-2demos-s1 ' third.txt &&
+  [ -f runs/tiny/demos/FetchReach-2-s1/data/main_data.hdf5 ] ||
+  { echo "two configs as one queue:"; cat third.txt; exit 1; }
 # a second sweep in a root where one runs is refused
 "$python" -c 'import fcntl, subprocess, sys
 lock = open("runs/tiny/.sweep.lock", "w"); fcntl.flock(lock, fcntl.LOCK_EX)
@@ -31,4 +41,5 @@ r = subprocess.run(sys.argv[1:], capture_output=True, text=True)
 sys.exit(0 if r.returncode != 0 and "another sweep is running" in r.stderr else 1)' \
   "$python" "$src/experiments/sweep.py" "$src/experiments/tiny_sweep.json" --cfgail "$cfgail" \
   || { echo "a second sweep in the same root was not refused"; exit 1; }
-echo "sweep: 4 runs (2 methods x 2 variants), demos shared, variant keys set, finished runs skipped"
+echo "sweep: 4 runs (2 methods x 2 variants), demos shared, variant keys set, finished runs skipped;"
+echo "       two configs as one queue (the shared run once, the new one run)"
