@@ -156,16 +156,21 @@ def main():
     queued, jobs = set(), []
     for cfg in configs:
         jobs += training_jobs(cfg, args, queued)
-    # each run's end as "[k/n] finished <run dir> after <minutes> min"
-    ended = itertools.count(1)
+    # each run's end as "[k/n] finished <run dir> after <minutes> min", with the time the rest
+    # would take at the mean duration of the runs ended so far
+    minutes = []
 
     def train(job):
         start = time.monotonic()
         code = run(job[0], job[1], args.dry_run)
         if not args.dry_run:
             status = "finished" if code == 0 else f"failed (exit {code})"
-            say(f"[{next(ended)}/{len(jobs)}] {status} {job[1][:-len('.log')]} after "
-                f"{(time.monotonic() - start) / 60:.0f} min")
+            with _say_lock:
+                minutes.append((time.monotonic() - start) / 60)
+                left = len(jobs) - len(minutes)
+                eta = sum(minutes) / len(minutes) * left / min(args.jobs, max(left, 1)) / 60
+            say(f"[{len(minutes)}/{len(jobs)}] {status} {job[1][:-len('.log')]} after "
+                f"{minutes[-1]:.0f} min; {left} to go, about {eta:.1f} h")
         return code
 
     with ThreadPoolExecutor(max_workers=args.jobs) as pool:

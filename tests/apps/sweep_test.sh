@@ -10,8 +10,10 @@ trap 'rm -rf "$work"' EXIT
 cd "$work"
 "$python" "$src/experiments/sweep.py" "$src/experiments/tiny_sweep.json" --cfgail "$cfgail" > first.txt
 [ -f runs/tiny/demos/FetchReach-2-s0/data/main_data.hdf5 ] || { echo "no shared demos"; exit 1; }
-# one line per run's end, counted; each command on its own line
+# one line per run's end, counted, with what is left; each command on its own line
 [ "$(grep -c '^\[[1-4]/4\] finished runs/tiny/FetchReach-' first.txt)" -eq 4 ] &&
+  grep -q '^\[1/4\] finished .* min; 3 to go, about [0-9.]* h$' first.txt &&
+  grep -q '^\[4/4\] finished .* min; 0 to go, about 0.0 h$' first.txt &&
   [ "$(grep -c "^$cfgail train " first.txt)" -eq 4 ] || { echo "progress lines:"; cat first.txt; exit 1; }
 cf_sigma() { "$python" -c 'import json, sys; print(json.load(open(sys.argv[1]))["cf_sigma"])' "$1"; }
 for m in goalgail cf-goalgail; do
