@@ -54,10 +54,13 @@ def plot_groups(ax, groups, column):
     """Draws each (label, runs) group's mean line and std band of `column` on ax; returns the
     plotted rows (label, env_steps, mean, std)."""
     rows = []
+    # a rate's band stays inside [0, 1]
+    low, high = (0.0, 1.0) if column.endswith("success_rate") else (-np.inf, np.inf)
     for label, runs in groups:
         steps, mean, std = group_curve(runs, column)
         ax.plot(steps, mean, label=f"{label} (n={len(runs)})")
-        ax.fill_between(steps, mean - std, mean + std, alpha=0.25)
+        ax.fill_between(steps, np.clip(mean - std, low, high), np.clip(mean + std, low, high),
+                        alpha=0.25)
         rows += [(label, int(s), round(m, 6), round(d, 6)) for s, m, d in zip(steps, mean, std)]
     ax.set_xlabel("env steps")
     ax.set_ylabel(column)
