@@ -120,12 +120,16 @@ void AddEvalCommand(CLI::App& app) {
   auto episodes = std::make_shared<int>(100);
   auto seed = std::make_shared<uint64_t>(1000003);
   auto json = std::make_shared<bool>(false);
+  auto rewards = std::make_shared<bool>(false);
   cmd->add_option("dir", *dir, "Run directory")->required();
   cmd->add_option("--episodes", *episodes, "Test episodes (> 0)")->capture_default_str();
   cmd->add_option("--seed", *seed, "Seed of the test episodes")->capture_default_str();
   cmd->add_flag("--json", *json, "Print the result as one JSON object");
+  cmd->add_flag("--rewards", *rewards,
+                "Also write DIR/eval_rewards.csv: D(s_t, g, a_t), the goal distance and a_t at "
+                "every step of every episode (goalgail, cf-goalgail)");
   cmd->callback([=] {
-    const Json result = train::EvaluateRun(*dir, *episodes, *seed);
+    const Json result = train::EvaluateRun(*dir, *episodes, *seed, *rewards);
     if (*json) {
       std::cout << result.dump() << std::endl;
     } else {
@@ -133,6 +137,9 @@ void AddEvalCommand(CLI::App& app) {
                   result["method"].get<std::string>().c_str(),
                   result["env"].get<std::string>().c_str(), result["epoch"].get<int>(),
                   result["success_rate"].get<double>(), *episodes);
+      if (result.contains("rewards")) {
+        std::printf("D along every step: %s\n", result["rewards"].get<std::string>().c_str());
+      }
     }
   });
 }

@@ -1,6 +1,8 @@
 // Training never loses a run: a stopped and resumed run continues exactly where it stopped.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <sstream>
 
@@ -87,6 +89,36 @@ TEST_P(ResumeTest, StopAndResumeGivesTheSameRun) {
   // the same policy: identical evaluation on identical seeds
   EXPECT_EQ(EvaluateRun(straight, 3, 11)["success_rate"], EvaluateRun(resumed, 3, 11)["success_rate"]);
   EXPECT_TRUE(fs::exists(straight / "eval.json"));
+  // D along every evaluation step, for the imitation methods: one row per step, each episode's
+  // success as the evaluation counts it, D a probability, goal distances that agree with success
+  const Json eval = EvaluateRun(straight, 3, 11, true);
+  EXPECT_EQ(fs::exists(straight / "eval_rewards.csv"), method != "her");
+  if (method != "her") {
+    EXPECT_EQ(eval["rewards"], (straight / "eval_rewards.csv").string());
+    std::istringstream csv(ReadFile(straight / "eval_rewards.csv"));
+    std::string line;
+    std::getline(csv, line);
+    EXPECT_EQ(line, "episode,success,t,d,goal_distance,a0,a1,a2,a3");
+    int rows = 0, successes = 0;
+    while (std::getline(csv, line)) {
+      int episode = 0, success = 0, t = 0;
+      double d = 0, distance = 0, a[4] = {};
+      ASSERT_EQ(std::sscanf(line.c_str(), "%d,%d,%d,%lf,%lf,%lf,%lf,%lf,%lf", &episode, &success,
+                            &t, &d, &distance, &a[0], &a[1], &a[2], &a[3]), 9) << line;
+      EXPECT_EQ(episode, rows / 50);
+      EXPECT_EQ(t, rows % 50);
+      EXPECT_GT(d, 0.0);
+      EXPECT_LT(d, 1.0);
+      for (double ak : a) EXPECT_LE(std::abs(ak), 1.0) << line;
+      if (t == 49) {
+        EXPECT_EQ(success, distance < 0.05 ? 1 : 0) << line;
+        successes += success;
+      }
+      ++rows;
+    }
+    EXPECT_EQ(rows, 3 * 50);
+    EXPECT_DOUBLE_EQ(successes / 3.0, eval["success_rate"].get<double>());
+  }
   // run.json: the build's commit, and one record of the resume with the epoch it started at
   const Json run = ReadJsonFile(resumed / "run.json");
   EXPECT_EQ(run["commit"], BuildCommit());

@@ -59,6 +59,30 @@ void WriteTrajectoryRewards(const std::filesystem::path& path,
   WriteFileAtomic(path, out.str());
 }
 
+void WriteEvalRewards(const std::filesystem::path& path, const std::vector<data::Episode>& episodes,
+                      const std::vector<std::vector<float>>& rewards) {
+  std::ostringstream out;
+  out << std::setprecision(6) << "episode,success,t,d,goal_distance";
+  const int ad = episodes.empty() ? 0 : episodes[0].action_dim;
+  for (int k = 0; k < ad; ++k) out << ",a" << k;
+  out << "\n";
+  for (size_t i = 0; i < episodes.size(); ++i) {
+    const data::Episode& e = episodes[i];
+    const int gd = e.goal_dim;
+    for (int t = 0; t < e.Steps(); ++t) {
+      double d2 = 0.0;
+      for (int k = 0; k < gd; ++k) {
+        d2 += std::pow(e.achieved_goals[(t + 1) * gd + k] - e.desired_goals[t * gd + k], 2);
+      }
+      out << i << "," << (e.FinalSuccess() ? 1 : 0) << "," << t << "," << rewards[i].at(t) << ","
+          << std::sqrt(d2);
+      for (int k = 0; k < ad; ++k) out << "," << e.actions[t * ad + k];
+      out << "\n";
+    }
+  }
+  WriteFileAtomic(path, out.str());
+}
+
 std::pair<double, double> MeanStd(const std::vector<float>& values) {
   if (values.empty()) {
     const double nan = std::numeric_limits<double>::quiet_NaN();

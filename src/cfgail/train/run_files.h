@@ -28,6 +28,12 @@ void WriteRewardSamples(const std::filesystem::path& path, const RewardSamples& 
 void WriteTrajectoryRewards(const std::filesystem::path& path,
                             const std::map<std::string, std::vector<float>>& by_kind);
 
+// eval_rewards.csv: one row per step of each evaluation episode: episode, success (of the
+// episode's final observation), t, d = D(s_t, g, a_t), goal_distance = |achieved_{t+1} - g| and
+// the action a_t as a0, a1, ... . rewards[i] [T] is D along episodes[i].
+void WriteEvalRewards(const std::filesystem::path& path, const std::vector<data::Episode>& episodes,
+                      const std::vector<std::vector<float>>& rewards);
+
 // mean and population std of values (NaN, NaN when empty)
 std::pair<double, double> MeanStd(const std::vector<float>& values);
 

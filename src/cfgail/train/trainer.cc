@@ -378,20 +378,35 @@ double Trainer::LastTestSuccess() const {
   return impl_->rows.empty() ? 0.0 : impl_->rows.back().at("test/success_rate");
 }
 
-double Trainer::Evaluate(int episodes, uint64_t seed) {
-  return SuccessRate(RunEpisodes(*impl_->env, impl_->agent->Policy(), episodes, seed));
+std::vector<data::Episode> Trainer::TestEpisodes(int episodes, uint64_t seed) {
+  return RunEpisodes(*impl_->env, impl_->agent->Policy(), episodes, seed);
 }
 
-Json EvaluateRun(const fs::path& run_dir, int episodes, uint64_t seed) {
+double Trainer::Evaluate(int episodes, uint64_t seed) {
+  return SuccessRate(TestEpisodes(episodes, seed));
+}
+
+std::vector<float> Trainer::EpisodeRewards(const data::Episode& episode) {
+  return impl_->agent->EpisodeRewards(episode);
+}
+
+Json EvaluateRun(const fs::path& run_dir, int episodes, uint64_t seed, bool write_rewards) {
   if (episodes <= 0) throw Error("--episodes must be positive, got " + std::to_string(episodes));
   std::unique_ptr<Trainer> trainer = Trainer::Resume(run_dir);
-  const Json result = {{"run", run_dir.string()},
-                       {"env", trainer->Config().env},
-                       {"method", trainer->Config().method},
-                       {"epoch", trainer->EpochsDone()},
-                       {"episodes", episodes},
-                       {"seed", seed},
-                       {"success_rate", trainer->Evaluate(episodes, seed)}};
+  const std::vector<data::Episode> tests = trainer->TestEpisodes(episodes, seed);
+  Json result = {{"run", run_dir.string()},
+                 {"env", trainer->Config().env},
+                 {"method", trainer->Config().method},
+                 {"epoch", trainer->EpochsDone()},
+                 {"episodes", episodes},
+                 {"seed", seed},
+                 {"success_rate", SuccessRate(tests)}};
+  if (write_rewards && trainer->Config().GetMethod() != Method::kHer) {
+    std::vector<std::vector<float>> rewards;
+    for (const data::Episode& e : tests) rewards.push_back(trainer->EpisodeRewards(e));
+    WriteEvalRewards(run_dir / "eval_rewards.csv", tests, rewards);
+    result["rewards"] = (run_dir / "eval_rewards.csv").string();
+  }
   WriteJsonFile(run_dir / "eval.json", result);
   return result;
 }

@@ -7,8 +7,10 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "cfgail/core/json.h"
+#include "cfgail/data/episode.h"
 #include "cfgail/train/config.h"
 
 namespace cfgail::train {
@@ -37,8 +39,12 @@ class Trainer {
   const TrainConfig& Config() const;
   // the last epoch's test success rate (0 before the first epoch)
   double LastTestSuccess() const;
-  // Success rate of the current deterministic policy over `episodes` episodes seeded from `seed`.
+  // `episodes` episodes of the current deterministic policy, seeded from `seed`.
+  std::vector<data::Episode> TestEpisodes(int episodes, uint64_t seed);
+  // Success rate of TestEpisodes(episodes, seed).
   double Evaluate(int episodes, uint64_t seed);
+  // D(s_t, g, a_t) [T] along an episode; empty for her (no discriminator).
+  std::vector<float> EpisodeRewards(const data::Episode& episode);
 
  private:
   struct Impl;
@@ -48,7 +54,10 @@ class Trainer {
 
 // Loads the checkpoint of `run_dir`, runs `episodes` deterministic test episodes (seeds from
 // `seed`) and writes <run_dir>/eval.json. Returns {"success_rate", "episodes", "epoch", ...}.
-Json EvaluateRun(const std::filesystem::path& run_dir, int episodes, uint64_t seed);
+// With write_rewards, a run with a discriminator also gets <run_dir>/eval_rewards.csv, D along
+// every one of these episodes (WriteEvalRewards), named in the result as "rewards".
+Json EvaluateRun(const std::filesystem::path& run_dir, int episodes, uint64_t seed,
+                 bool write_rewards = false);
 
 // The progress.csv columns, in order.
 const std::vector<std::string>& ProgressColumns();
