@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Evaluates each run directory's last checkpoint on 100 test episodes (eval.json), copies what
+# Evaluates each run directory's last checkpoint on 100 test episodes (eval.json, and D along
+# them in eval_rewards.csv for the imitation methods), copies what
 # results/ keeps of it (experiments/collect_run.sh) to results/<method>/<name>, where <name> is the
 # run dir's name without its method (runs/push-goalgail-s0 -> results/goalgail/push-s0), then
 # redraws every figure and results/SUMMARY.md (experiments/figures.py).
@@ -13,7 +14,7 @@ for run in "$@"; do
            "$run/config.json")
   name=$(basename "$run")
   name=${name/-$method-/-}
-  "$cfgail" eval "$run" --episodes 100 --json > /dev/null
+  "$cfgail" eval "$run" --episodes 100 --rewards --json > /dev/null
   experiments/collect_run.sh "$run" "results/$method/$name"
 done
 /usr/bin/python3 experiments/figures.py results

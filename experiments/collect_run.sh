@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Copies what a finished (or interrupted) run directory holds for results/ into DEST: the resolved
-# config, run.json (command, commit), progress.csv, the reward CSVs and eval.json; never the
-# checkpoint, buffers or demos. Usage: experiments/collect_run.sh RUN_DIR DEST_DIR
+# config, run.json (command, commit), progress.csv, the reward CSVs, eval.json and eval_rewards.csv
+# (gzipped, without a timestamp); never the checkpoint, buffers or demos.
+# Usage: experiments/collect_run.sh RUN_DIR DEST_DIR
 set -euo pipefail
 run=${1:?usage: collect_run.sh RUN_DIR DEST_DIR}
 dest=${2:?usage: collect_run.sh RUN_DIR DEST_DIR}
@@ -10,6 +11,7 @@ mkdir -p "$dest"
 for f in config.json run.json progress.csv eval.json curve.png; do
   [ -f "$run/$f" ] && cp "$run/$f" "$dest/"
 done
+[ -f "$run/eval_rewards.csv" ] && gzip -n -c "$run/eval_rewards.csv" > "$dest/eval_rewards.csv.gz"
 if [ -d "$run/rewards" ]; then
   mkdir -p "$dest/rewards" && cp "$run"/rewards/*.csv "$dest/rewards/" 2>/dev/null || true
 fi

@@ -11,16 +11,20 @@ defaults. It writes, per task, into FIGURES_DIR (default RESULTS_DIR/figures), e
 CSV of what it plots:
   fig4_<task>.png      test success against env steps, the 10-demo groups (paper Fig. 4)
   fig5_<task>.png      distributions of D on expert, policy and counterfactual data (Fig. 5)
-  fig6_<task>.png      D per timestep along an expert, a successful and a failed episode (Fig. 6)
+  fig6_<task>.png      D per timestep along an expert, a successful and a failed episode (Fig. 6),
+                       of the first run, and as mean and std over all runs (over each run's
+                       evaluation episodes when all have eval_rewards from `cfgail eval --rewards`)
   fig7_<task>.png      final success against the number of demos, when several counts ran (Fig. 7)
   cf_quality_<task>.png  |a' - expert(s, g')| of counterfactual actions, with and without abduction
   ablation_<task>.png  cf-goalgail variants (sigma, source) beside the defaults, when they ran
-and SUMMARY.md (default RESULTS_DIR/SUMMARY.md) with one table per task and demo count. Running it
-twice gives the same files.
+and SUMMARY.md (default RESULTS_DIR/SUMMARY.md) with one table per task and demo count, and one of
+D at the end of successful and failed evaluation episodes where the runs have eval_rewards.
+Running it twice gives the same files.
 """
 import argparse
 import collections
 import csv
+import gzip
 import json
 import os
 import sys
@@ -182,32 +186,94 @@ def trajectory_file(run):
     return (epochs[-1], os.path.join(folder, f"trajectories_epoch_{epochs[-1]}.csv")) if epochs else None
 
 
+def eval_rewards(run):
+    """{"success": [[d_t, ...] per episode], "failure": [...]} of the evaluation episodes in the
+    run's eval_rewards.csv (`cfgail eval --rewards`; results/ keeps it gzipped), or None."""
+    for name, opener in (("eval_rewards.csv.gz", gzip.open), ("eval_rewards.csv", open)):
+        path = os.path.join(run, name)
+        if os.path.exists(path):
+            with opener(path, "rt", newline="") as f:
+                episodes = collections.defaultdict(list)
+                outcome = {}
+                for row in csv.DictReader(f):
+                    episodes[row["episode"]].append(float(row["d"]))
+                    outcome[row["episode"]] = "success" if row["success"] == "1" else "failure"
+            by_kind = {"success": [], "failure": []}
+            for episode, values in episodes.items():
+                by_kind[outcome[episode]].append(values)
+            return by_kind
+    return None
+
+
+def trajectory_series(path):
+    """{kind: [(t, d), ...]} of one trajectories_epoch_<k>.csv (kinds: expert, success, failure)."""
+    series = collections.defaultdict(list)
+    for row in read_csv(path):
+        series[row["kind"]].append((int(row["t"]), float(row["d"])))
+    return series
+
+
 def figure_6(task, by_demos, out):
-    """D per timestep along the expert, success and failure episodes of each method's first run."""
-    panels = [(l, trajectory_file(r[0]), r[0]) for l, r in curve_groups(by_demos, 10)
-              if l in IMITATION]
-    panels = [p for p in panels if p[1] is not None]
+    """D per timestep along the expert, success and failure episodes: top row, the episodes each
+    method's first run recorded at its last trajectory epoch; bottom row, the mean and std over
+    the runs of each run's mean curve: over all its evaluation episodes of each outcome when every
+    run has eval_rewards, else its one recorded episode of each."""
+    panels = []
+    for label, runs in curve_groups(by_demos, 10):
+        files = [(r, trajectory_file(r)) for r in runs] if label in IMITATION else []
+        files = [(r, f) for r, f in files if f is not None]
+        if files:
+            panels.append((label, files))
     if not panels:
         return False
-    fig, axes = plt.subplots(1, len(panels), figsize=(5 * len(panels), 3.6), squeeze=False,
-                             sharey=True)
+    fig, axes = plt.subplots(2, len(panels), figsize=(5 * len(panels), 6.6), squeeze=False,
+                             sharey=True, sharex=True)
     rows = []
-    for ax, (label, (epoch, path), run) in zip(axes[0], panels):
-        series = collections.defaultdict(list)
-        for row in read_csv(path):
-            series[row["kind"]].append((int(row["t"]), float(row["d"])))
+    for col, (label, files) in enumerate(panels):
+        (run, (epoch, path)) = files[0]
+        top, bottom = axes[0][col], axes[1][col]
+        first = trajectory_series(path)
+        evaluated = [eval_rewards(r) for r, _ in files]
+        use_eval = all(evaluated)
+        # kind -> one mean curve [T] per run
+        curves = collections.defaultdict(list)
+        for (_, (_, p)), by_kind in zip(files, evaluated):
+            recorded = trajectory_series(p)
+            curves["expert"].append([d for _, d in sorted(recorded["expert"])])
+            for kind in ("success", "failure"):
+                if use_eval and by_kind[kind]:
+                    steps = min(len(e) for e in by_kind[kind])
+                    curves[kind].append(list(np.mean([e[:steps] for e in by_kind[kind]], axis=0)))
+                elif not use_eval and kind in recorded:
+                    curves[kind].append([d for _, d in sorted(recorded[kind])])
+        name = os.path.basename(run)
+        source = "evaluation episodes" if use_eval else "last epoch"
         for kind in ("expert", "success", "failure"):
-            if kind in series:
-                t, d = zip(*series[kind])
-                ax.plot(t, d, label=f"{kind} episode")
-                rows += [(label, epoch, kind, ti, di) for ti, di in series[kind]]
-        ax.set_title(f"{label}, {os.path.basename(run)}, epoch {epoch}", fontsize=9)
-        ax.set_xlabel("timestep")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
-    axes[0][0].set_ylabel("D(s_t, g, a_t)")
+            if kind in first:
+                t, d = zip(*first[kind])
+                top.plot(t, d, label=f"{kind} episode")
+                rows += [(label, f"{name} epoch {epoch}", kind, ti, di, "", 1)
+                         for ti, di in first[kind]]
+            if curves[kind]:
+                steps = min(len(v) for v in curves[kind])
+                values = np.array([v[:steps] for v in curves[kind]])
+                mean, std = values.mean(axis=0), values.std(axis=0)
+                bottom.plot(range(steps), mean, label=f"{kind} (runs={len(values)})")
+                bottom.fill_between(range(steps), mean - std, mean + std, alpha=0.2)
+                rows += [(label, f"all runs, {source}", kind, ti, round(m, 6), round(sd, 6),
+                          len(values)) for ti, (m, sd) in enumerate(zip(mean, std))]
+        top.set_title(f"{label}, {name}, epoch {epoch}", fontsize=9)
+        bottom.set_title(f"{label}, mean and std over {len(files)} runs"
+                         + (" of each run's evaluation episodes" if use_eval else
+                            ", one episode each"), fontsize=9)
+        bottom.set_xlabel("timestep")
+        for ax in (top, bottom):
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=8)
+    for ax in axes[:, 0]:
+        ax.set_ylabel("D(s_t, g, a_t)")
     fig.suptitle(f"{task}: discriminator output along trajectories")
-    save_figure(fig, out, ["group", "epoch", "kind", "t", "d"], rows)
+    save_figure(fig, out, ["group", "episodes", "kind", "t", "d", "d_std", "n"], rows)
     return True
 
 
@@ -300,6 +366,33 @@ def summary_tables(task, by_demos):
     return lines
 
 
+def end_reward_lines(task, by_demos, last=10):
+    """Markdown lines: per 10-demo imitation group whose runs all have eval_rewards, the mean D
+    over the last `last` steps of successful and of failed evaluation episodes (per run the mean
+    over its episodes, then mean +- std over runs), and in how many runs failed episodes end with
+    the higher D. Empty when no group has them."""
+    table = []
+    for label, runs in curve_groups(by_demos, 10):
+        evaluated = [eval_rewards(r) for r in runs] if label in IMITATION else [None]
+        if not all(evaluated):
+            continue
+        ends = {k: [np.mean([np.mean(e[-last:]) for e in by_kind[k]]) if by_kind[k] else None
+                    for by_kind in evaluated] for k in ("success", "failure")}
+        both = [(s, f) for s, f in zip(ends["success"], ends["failure"])
+                if s is not None and f is not None]
+        counts = [sum(len(by_kind[k]) for by_kind in evaluated) for k in ("success", "failure")]
+        cells = ["%.2f +- %.2f" % mean_std([v for v in ends[k] if v is not None])
+                 if any(v is not None for v in ends[k]) else "-" for k in ("success", "failure")]
+        table.append(f"| {label} | {len(runs)} | {counts[0]} / {counts[1]} | {cells[0]} | "
+                     f"{cells[1]} | {sum(f > s for s, f in both)} of {len(both)} |")
+    if not table:
+        return []
+    return [f"### {task}, 10 demos: D at the end of the evaluation episodes", "",
+            f"| group | runs | episodes successful / failed | D, last {last} steps, successful | "
+            f"D, last {last} steps, failed | runs where failed episodes end higher |",
+            "|---|---|---|---|---|---|"] + table + [""]
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("results", nargs="?", default="results", help="tree of run directories")
@@ -319,7 +412,7 @@ def main():
                "group; steps to 0.5 / 0.9: where the mean curve first reaches them.", ""]
     made = []
     for task, by_demos in sorted(group_runs(runs).items()):
-        summary += summary_tables(task, by_demos)
+        summary += summary_tables(task, by_demos) + end_reward_lines(task, by_demos)
         slug = task.replace("Fetch", "").lower()
         for stem, draw in FIGURES:
             name = f"{stem}_{slug}.png"

@@ -43,8 +43,13 @@ run() {  # dir, method, num_demos, cf_sigma, final success, eval success
     { echo "source,d"; echo "expert,0.8"; echo "expert,0.9"; echo "policy,0.2"
       echo "counterfactual,0.1"; } > "$d/rewards/epoch_$e.csv"
   done
-  { echo "kind,t,d"; for t in 0 1 2; do echo "expert,$t,0.8"; echo "failure,$t,0.3"; done
+  { echo "kind,t,d"; for t in 0 1 2; do echo "expert,$t,0.8"; echo "failure,$t,$5"; done
   } > "$d/rewards/trajectories_epoch_2.csv"
+  # evaluation episodes, as collect_run.sh keeps them: D 0.2 along a successful one, D = final
+  # success along a failed one
+  { echo "episode,success,t,d,goal_distance,a0,a1,a2,a3"
+    for t in 0 1 2; do echo "0,1,$t,0.2,0.01,0,0,0,-1"; echo "1,0,$t,$5,0.3,0,0,0,-1"; done
+  } | gzip -n > "$d/eval_rewards.csv.gz"
 }
 run goalgail/push-s0 goalgail 10 0.05 0.4 0.40; run goalgail/push-s1 goalgail 10 0.05 0.6 0.50
 run cf-goalgail/push-s0 cf-goalgail 10 0.05 0.8 0.70; run cf-goalgail/push-s1 cf-goalgail 10 0.05 1.0 0.80
@@ -70,13 +75,29 @@ done
 # Fig. 7 points, from the evaluations: goalgail 0.3 at 5 demos, 0.45 +- 0.05 at 10
 grep -q "^goalgail,5,0.3,0.0,1" "$work/results/figures/fig7_push.csv"
 grep -q "^goalgail,10,0.45,0.05,2" "$work/results/figures/fig7_push.csv"
+# Fig. 6: the first run's episodes, and the mean and std over the runs of their evaluation
+# episodes (failure D = final success); SUMMARY's table of D at the episodes' ends
+fig6="$work/results/figures/fig6_push.csv"
+grep -q "^goalgail,push-s0 epoch 2,failure,1,0.4,,1" "$fig6"
+grep -q "^goalgail,\"all runs, evaluation episodes\",failure,1,0.5,0.1,2" "$fig6"
+grep -q "^goalgail,\"all runs, evaluation episodes\",success,0,0.2,0.0,2" "$fig6"
+grep -q "^cf-goalgail,\"all runs, evaluation episodes\",expert,2,0.8,0.0,2" "$fig6"
+grep -q "^### FetchPush, 10 demos: D at the end of the evaluation episodes" "$summary"
+grep -q "| goalgail | 2 | 2 / 2 | 0.20 +- 0.00 | 0.50 +- 0.10 | 2 of 2 |" "$summary"
+grep -q "| cf-goalgail | 2 | 2 / 2 | 0.20 +- 0.00 | 0.90 +- 0.10 | 2 of 2 |" "$summary"
 # a second run writes the same bytes
 cp -r "$work/results/figures" "$work/first" && cp "$summary" "$work/first.md"
 "$python" "$src/experiments/figures.py" "$work/results"
 diff -r "$work/first" "$work/results/figures"
 cmp "$work/first.md" "$summary"
-# with one run unevaluated, Fig. 7 uses every run's last test epoch instead: 0.5 +- 0.1 at 10
-rm "$work/results/goalgail/push-d5-s0/eval.json"
+# with one run unevaluated, Fig. 7 uses every run's last test epoch instead: 0.5 +- 0.1 at 10;
+# with one goalgail run without eval_rewards, Fig. 6 uses the recorded episodes for goalgail, and
+# SUMMARY's D table leaves goalgail out
+rm "$work/results/goalgail/push-d5-s0/eval.json" "$work/results/goalgail/push-s1/eval_rewards.csv.gz"
 "$python" "$src/experiments/figures.py" "$work/results"
 grep -q "^goalgail,10,0.5,0.1,2" "$work/results/figures/fig7_push.csv"
+grep -q "^goalgail,\"all runs, last epoch\",failure,1,0.5,0.1,2" "$fig6"
+grep -q "^cf-goalgail,\"all runs, evaluation episodes\",failure,1,0.9,0.1,2" "$fig6"
+if grep -q "^| goalgail | 2 | 2 / 2 |" "$summary"; then echo "goalgail's D row without eval_rewards"; exit 1; fi
+grep -q "^| cf-goalgail | 2 | 2 / 2 |" "$summary"
 echo "figures: table and figures reproduced from the fixture"
