@@ -73,6 +73,14 @@ def config_value(config, dotted):
     return config
 
 
+def seed_order(runs):
+    """The runs sorted by their config's seed (then name), so 'the first run' is the lowest seed."""
+    def key(run):
+        with open(os.path.join(run, "config.json")) as f:
+            return (json.load(f).get("seed", 0), run)
+    return sorted(runs, key=key)
+
+
 def run_label(config):
     """The method plus the variant keys that differ from their defaults."""
     parts = [config["method"]]
@@ -215,12 +223,12 @@ def trajectory_series(path):
 
 def figure_6(task, by_demos, out):
     """D per timestep along the expert, success and failure episodes: top row, the episodes each
-    method's first run recorded at its last trajectory epoch; bottom row, the mean and std over
+    method's first run (lowest seed) recorded at its last trajectory epoch; bottom row, the mean and std over
     the runs of each run's mean curve: over all its evaluation episodes of each outcome when every
     run has eval_rewards, else its one recorded episode of each."""
     panels = []
     for label, runs in curve_groups(by_demos, 10):
-        files = [(r, trajectory_file(r)) for r in runs] if label in IMITATION else []
+        files = [(r, trajectory_file(r)) for r in seed_order(runs)] if label in IMITATION else []
         files = [(r, f) for r, f in files if f is not None]
         if files:
             panels.append((label, files))
@@ -263,9 +271,11 @@ def figure_6(task, by_demos, out):
                 rows += [(label, f"all runs, {source}", kind, ti, round(m, 6), round(sd, 6),
                           len(values)) for ti, (m, sd) in enumerate(zip(mean, std))]
         top.set_title(f"{label}, {name}, epoch {epoch}", fontsize=9)
-        bottom.set_title(f"{label}, mean and std over {len(files)} runs"
-                         + (" of each run's evaluation episodes" if use_eval else
-                            ", one episode each"), fontsize=9)
+        per_run = sorted({len(b["success"]) + len(b["failure"]) for b in evaluated}) if use_eval \
+            else [1]
+        bottom.set_title(f"{label}: {len(files)} runs x {'/'.join(map(str, per_run))} "
+                         f"{'evaluation' if use_eval else 'recorded'} episodes (mean, std over runs)",
+                         fontsize=9)
         bottom.set_xlabel("timestep")
         for ax in (top, bottom):
             ax.grid(alpha=0.3)
