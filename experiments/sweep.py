@@ -2,7 +2,7 @@
 """Runs every training run of a figure config, `jobs` processes at a time, resumably.
 
     sweep.py experiments/fig4.json [more configs...] [--jobs 2] [--cfgail build/apps/cfgail/cfgail]
-             [--dry-run]
+             [--dry-run | --status]
 
 A config lists "tasks", "methods", "num_demos" (counts), "seeds", "epochs", an optional "set"
 ({key: value} passed as --set key=value to every run), optional "variants" ({name: {key: value}}:
@@ -96,7 +96,7 @@ def record_demos(cfg, args):
 
 
 def training_jobs(cfg, args, queued):
-    """A config's unfinished runs as (command, log path), seed by seed (so each seed's methods
+    """A config's unfinished runs as (command, log path, epochs), seed by seed (so each seed's methods
     finish together and can be committed as a comparable pair): a run already in `queued` (the
     run dirs of earlier configs) or finished is skipped, a started one resumed, else started."""
     root, epochs = cfg["root"], cfg["epochs"]
@@ -119,8 +119,22 @@ def training_jobs(cfg, args, queued):
             cmd = [args.cfgail, "train", "--env", task, "--method", method, "--seed", str(seed),
                    "--epochs", str(epochs), "--demos", demos, "--run", run_dir] + overrides \
                 + as_flags(cfg["variants"][variant])
-        jobs.append((cmd, run_dir + ".log"))
+        jobs.append((cmd, run_dir + ".log", epochs))
     return jobs
+
+
+def print_status(configs, args):
+    """Each unfinished run of the queue as '<done>/<epochs> epochs <run dir>' (the finished ones
+    as 'done'), then the runs and epochs done of all."""
+    queued, jobs = set(), []
+    for cfg in configs:
+        jobs += training_jobs(cfg, args, queued)
+    left = 0
+    for _, log, epochs in jobs:
+        done = epochs_done(log[:-len(".log")])
+        say(f"{done:>4}/{epochs} epochs {log[:-len('.log')]}")
+        left += epochs - done
+    say(f"{len(queued) - len(jobs)} of {len(queued)} runs done, {left} epochs to go")
 
 
 def lock_root(root):
@@ -142,11 +156,16 @@ def main():
     parser.add_argument("--jobs", type=int, default=2, help="training processes at once")
     parser.add_argument("--cfgail", default="build/apps/cfgail/cfgail", help="the cfgail binary")
     parser.add_argument("--dry-run", action="store_true", help="print the commands only")
+    parser.add_argument("--status", action="store_true",
+                        help="print each run's finished epochs and the totals; start nothing")
     args = parser.parse_args()
     configs = [load_config(path) for path in args.configs]
     if args.jobs < 1:
         sys.exit("sweep: --jobs must be positive")
     # held (not read) until the sweep ends
+    if args.status:
+        print_status(configs, args)
+        return
     locks = [] if args.dry_run else \
         [lock_root(root) for root in dict.fromkeys(cfg["root"] for cfg in configs)]
 

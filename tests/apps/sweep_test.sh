@@ -31,6 +31,11 @@ done
 "$python" -c 'import json, sys
 cfg = json.load(open(sys.argv[1])); cfg.update(methods=["goalgail"], seeds=[0, 1]); del cfg["variants"]
 json.dump(cfg, open("more.json", "w"))' "$src/experiments/tiny_sweep.json"
+# --status: each unfinished run's epochs and the totals, nothing started
+"$python" "$src/experiments/sweep.py" "$src/experiments/tiny_sweep.json" more.json --status > status.txt
+grep -q '^   0/2 epochs runs/tiny/FetchReach-goalgail-2demos-s1$' status.txt &&
+  [ "$(tail -n 1 status.txt)" = "4 of 5 runs done, 2 epochs to go" ] && [ ! -e runs/tiny/FetchReach-goalgail-2demos-s1 ] ||
+  { echo "status:"; cat status.txt; exit 1; }
 "$python" "$src/experiments/sweep.py" "$src/experiments/tiny_sweep.json" more.json --cfgail "$cfgail" > third.txt
 [ "$(grep -c '^done' third.txt)" -eq 4 ] && [ "$(grep -c "^$cfgail train " third.txt)" -eq 1 ] &&
   grep -q '^\[1/1\] finished runs/tiny/FetchReach-goalgail-2demos-s1 ' third.txt &&
@@ -44,4 +49,4 @@ sys.exit(0 if r.returncode != 0 and "another sweep is running" in r.stderr else 
   "$python" "$src/experiments/sweep.py" "$src/experiments/tiny_sweep.json" --cfgail "$cfgail" \
   || { echo "a second sweep in the same root was not refused"; exit 1; }
 echo "sweep: 4 runs (2 methods x 2 variants), demos shared, variant keys set, finished runs skipped;"
-echo "       two configs as one queue (the shared run once, the new one run)"
+echo "       two configs as one queue (the shared run once, the new one run); --status counts them"
