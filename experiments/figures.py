@@ -223,9 +223,9 @@ def trajectory_series(path):
 
 def figure_6(task, by_demos, out):
     """D per timestep along the expert, success and failure episodes: top row, the episodes each
-    method's first run (lowest seed) recorded at its last trajectory epoch; bottom row, the mean and std over
-    the runs of each run's mean curve: over all its evaluation episodes of each outcome when every
-    run has eval_rewards, else its one recorded episode of each."""
+    method's first run (lowest seed) recorded at its last trajectory epoch; bottom row, the mean
+    and std over the runs of each run's mean curve: over all its evaluation episodes of each
+    outcome when every run has eval_rewards, else its one recorded episode of each."""
     panels = []
     for label, runs in curve_groups(by_demos, 10):
         files = [(r, trajectory_file(r)) for r in seed_order(runs)] if label in IMITATION else []
@@ -273,9 +273,9 @@ def figure_6(task, by_demos, out):
         top.set_title(f"{label}, {name}, epoch {epoch}", fontsize=9)
         per_run = sorted({len(b["success"]) + len(b["failure"]) for b in evaluated}) if use_eval \
             else [1]
-        bottom.set_title(f"{label}: {len(files)} runs x {'/'.join(map(str, per_run))} "
-                         f"{'evaluation' if use_eval else 'recorded'} episodes (mean, std over runs)",
-                         fontsize=9)
+        kind_of = "evaluation" if use_eval else "recorded"
+        bottom.set_title(f"{label}: {len(files)} runs x {'/'.join(map(str, per_run))} {kind_of} "
+                         "episodes (mean, std over runs)", fontsize=9)
         bottom.set_xlabel("timestep")
         for ax in (top, bottom):
             ax.grid(alpha=0.3)

@@ -61,7 +61,8 @@ def run(command, log_path, dry_run):
 
 
 def load_config(path):
-    """A figure config, checked: its keys and "variants" ({name: {key: value}}, default {"": {}})."""
+    """A figure config, checked: its keys, and "variants" ({name: {key: value}}, default
+    {"": {}})."""
     try:
         with open(path) as f:
             cfg = json.load(f)
@@ -96,9 +97,10 @@ def record_demos(cfg, args):
 
 
 def training_jobs(cfg, args, queued):
-    """A config's unfinished runs as (command, log path, epochs), seed by seed (so each seed's methods
-    finish together and can be committed as a comparable pair): a run already in `queued` (the
-    run dirs of earlier configs) or finished is skipped, a started one resumed, else started."""
+    """A config's unfinished runs as (command, run dir, epochs), seed by seed (so each seed's
+    methods finish together and can be committed as a comparable pair): a run already in `queued`
+    (the run dirs of earlier configs) or finished is skipped, a started one resumed, else
+    started."""
     root, epochs = cfg["root"], cfg["epochs"]
     overrides = as_flags(cfg.get("set", {}))
     jobs = []
@@ -119,22 +121,29 @@ def training_jobs(cfg, args, queued):
             cmd = [args.cfgail, "train", "--env", task, "--method", method, "--seed", str(seed),
                    "--epochs", str(epochs), "--demos", demos, "--run", run_dir] + overrides \
                 + as_flags(cfg["variants"][variant])
-        jobs.append((cmd, run_dir + ".log", epochs))
+        jobs.append((cmd, run_dir, epochs))
     return jobs
+
+
+def queue(configs, args):
+    """The unfinished runs of all configs, in order, each run dir once; and how many runs the
+    configs name."""
+    queued, jobs = set(), []
+    for cfg in configs:
+        jobs += training_jobs(cfg, args, queued)
+    return jobs, len(queued)
 
 
 def print_status(configs, args):
     """Each unfinished run of the queue as '<done>/<epochs> epochs <run dir>' (the finished ones
     as 'done'), then the runs and epochs done of all."""
-    queued, jobs = set(), []
-    for cfg in configs:
-        jobs += training_jobs(cfg, args, queued)
+    jobs, runs = queue(configs, args)
     left = 0
-    for _, log, epochs in jobs:
-        done = epochs_done(log[:-len(".log")])
-        say(f"{done:>4}/{epochs} epochs {log[:-len('.log')]}")
+    for _, run_dir, epochs in jobs:
+        done = epochs_done(run_dir)
+        say(f"{done:>4}/{epochs} epochs {run_dir}")
         left += epochs - done
-    say(f"{len(queued) - len(jobs)} of {len(queued)} runs done, {left} epochs to go")
+    say(f"{runs - len(jobs)} of {runs} runs done, {left} epochs to go")
 
 
 def lock_root(root):
@@ -162,39 +171,37 @@ def main():
     configs = [load_config(path) for path in args.configs]
     if args.jobs < 1:
         sys.exit("sweep: --jobs must be positive")
-    # held (not read) until the sweep ends
     if args.status:
         print_status(configs, args)
         return
+    # held (not read) until the sweep ends
     locks = [] if args.dry_run else \
         [lock_root(root) for root in dict.fromkeys(cfg["root"] for cfg in configs)]
 
     # every config's demos first, then one queue of their runs
     for cfg in configs:
         record_demos(cfg, args)
-    queued, jobs = set(), []
-    for cfg in configs:
-        jobs += training_jobs(cfg, args, queued)
+    jobs, _ = queue(configs, args)
     # each run's end as "[k/n] finished <run dir> after <minutes> min", with the time the rest
     # would take at the mean duration of the runs ended so far
     minutes = []
 
     def train(job):
         start = time.monotonic()
-        code = run(job[0], job[1], args.dry_run)
+        code = run(job[0], job[1] + ".log", args.dry_run)
         if not args.dry_run:
             status = "finished" if code == 0 else f"failed (exit {code})"
             with _say_lock:
                 minutes.append((time.monotonic() - start) / 60)
                 left = len(jobs) - len(minutes)
                 eta = sum(minutes) / len(minutes) * left / min(args.jobs, max(left, 1)) / 60
-            say(f"[{len(minutes)}/{len(jobs)}] {status} {job[1][:-len('.log')]} after "
+            say(f"[{len(minutes)}/{len(jobs)}] {status} {job[1]} after "
                 f"{minutes[-1]:.0f} min; {left} to go, about {eta:.1f} h")
         return code
 
     with ThreadPoolExecutor(max_workers=args.jobs) as pool:
         codes = list(pool.map(train, jobs))
-    failed = [j[1] for j, c in zip(jobs, codes) if c != 0]
+    failed = [j[1] + ".log" for j, c in zip(jobs, codes) if c != 0]
     if failed:
         sys.exit("sweep: failed runs, see " + ", ".join(failed))
 
