@@ -11,7 +11,9 @@ mkdir -p "$dest"
 for f in config.json run.json progress.csv eval.json curve.png; do
   [ -f "$run/$f" ] && cp "$run/$f" "$dest/"
 done
-[ -f "$run/eval_rewards.csv" ] && gzip -n -c "$run/eval_rewards.csv" > "$dest/eval_rewards.csv.gz"
+# eval_rewards.csv only when the last evaluation wrote it (eval.json names it)
+grep -q '"rewards"' "$run/eval.json" 2>/dev/null &&
+  gzip -n -c "$run/eval_rewards.csv" > "$dest/eval_rewards.csv.gz"
 if [ -d "$run/rewards" ]; then
   mkdir -p "$dest/rewards" && cp "$run"/rewards/*.csv "$dest/rewards/" 2>/dev/null || true
 fi

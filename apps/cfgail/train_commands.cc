@@ -139,6 +139,9 @@ void AddEvalCommand(CLI::App& app) {
                   result["success_rate"].get<double>(), *episodes);
       if (result.contains("rewards")) {
         std::printf("D along every step: %s\n", result["rewards"].get<std::string>().c_str());
+      } else if (*rewards) {
+        std::printf("no D along the steps: %s has no discriminator\n",
+                    result["method"].get<std::string>().c_str());
       }
     }
   });

@@ -118,6 +118,12 @@ TEST(CliTest, TrainResumeEval) {
   r = RunCli("eval " + run.string() + " --episodes 2 --json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(Json::parse(r.output.substr(r.output.rfind('{')))["epoch"], 3);
+  // --rewards: D along every step, named in the output
+  r = RunCli("eval " + run.string() + " --episodes 2 --rewards");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("D along every step: " + (run / "eval_rewards.csv").string()),
+            std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(run / "eval_rewards.csv"));
   // run.json holds each call's whole command line
   std::ifstream run_json(run / "run.json");
   const Json calls = Json::parse(run_json);
