@@ -18,7 +18,8 @@ CSV of what it plots:
   cf_quality_<task>.png  |a' - expert(s, g')| of counterfactual actions, with and without abduction
   ablation_<task>.png  cf-goalgail variants (sigma, source) beside the defaults, when they ran
 and SUMMARY.md (default RESULTS_DIR/SUMMARY.md) with one table per task and demo count, and one of
-D at the end of successful and failed evaluation episodes where the runs have eval_rewards.
+D at the end of the evaluation episodes, successful and failed by how far from the goal they end,
+where the runs have eval_rewards.
 Running it twice gives the same files.
 """
 import argparse
@@ -194,23 +195,34 @@ def trajectory_file(run):
     return (epochs[-1], os.path.join(folder, f"trajectories_epoch_{epochs[-1]}.csv")) if epochs else None
 
 
-def eval_rewards(run):
-    """{"success": [[d_t, ...] per episode], "failure": [...]} of the evaluation episodes in the
-    run's eval_rewards.csv (`cfgail eval --rewards`; results/ keeps it gzipped), or None."""
+# one evaluation episode of eval_rewards.csv: success (bool), d [T], distance (final, from the
+# achieved to the desired goal), gripper [T] (the action's last component)
+EvalEpisode = collections.namedtuple("EvalEpisode", "success d distance gripper")
+
+
+def eval_episodes(run):
+    """The evaluation episodes in the run's eval_rewards.csv (`cfgail eval --rewards`; results/
+    keeps it gzipped) as EvalEpisode, or None when it has none."""
     for name, opener in (("eval_rewards.csv.gz", gzip.open), ("eval_rewards.csv", open)):
         path = os.path.join(run, name)
         if os.path.exists(path):
             with opener(path, "rt", newline="") as f:
-                episodes = collections.defaultdict(list)
-                outcome = {}
+                rows = collections.defaultdict(list)
                 for row in csv.DictReader(f):
-                    episodes[row["episode"]].append(float(row["d"]))
-                    outcome[row["episode"]] = "success" if row["success"] == "1" else "failure"
-            by_kind = {"success": [], "failure": []}
-            for episode, values in episodes.items():
-                by_kind[outcome[episode]].append(values)
-            return by_kind
+                    rows[row["episode"]].append(row)
+            gripper = [k for k in next(iter(rows.values()))[0] if k.startswith("a")][-1:] \
+                if rows else []
+            return [EvalEpisode(r[0]["success"] == "1", [float(x["d"]) for x in r],
+                                float(r[-1]["goal_distance"]),
+                                [float(x[gripper[0]]) for x in r] if gripper else [])
+                    for r in rows.values()]
     return None
+
+
+def by_outcome(episodes):
+    """{"success": [d [T] per episode], "failure": [...]} of EvalEpisodes."""
+    return {kind: [e.d for e in episodes if e.success == (kind == "success")]
+            for kind in ("success", "failure")}
 
 
 def trajectory_series(path):
@@ -241,8 +253,9 @@ def figure_6(task, by_demos, out):
         (run, (epoch, path)) = files[0]
         top, bottom = axes[0][col], axes[1][col]
         first = trajectory_series(path)
-        evaluated = [eval_rewards(r) for r, _ in files]
-        use_eval = all(evaluated)
+        evaluated = [eval_episodes(r) for r, _ in files]
+        use_eval = all(e is not None for e in evaluated)
+        evaluated = [by_outcome(e) if use_eval else None for e in evaluated]
         # kind -> one mean curve [T] per run
         curves = collections.defaultdict(list)
         for (_, (_, p)), by_kind in zip(files, evaluated):
@@ -376,31 +389,42 @@ def summary_tables(task, by_demos):
     return lines
 
 
+# final distances to the goal that split failed episodes (success: below the 0.05 threshold)
+DISTANCE_BINS = [0.05, 0.1, 0.2]
+
+
 def end_reward_lines(task, by_demos, last=10):
-    """Markdown lines: per 10-demo imitation group whose runs all have eval_rewards, the mean D
-    over the last `last` steps of successful and of failed evaluation episodes (per run the mean
-    over its episodes, then mean +- std over runs), and in how many runs failed episodes end with
-    the higher D. Empty when no group has them."""
+    """Markdown lines: per 10-demo imitation group whose runs all have eval_rewards, D and the
+    gripper command averaged over the last `last` steps of the evaluation episodes of all runs,
+    for successful episodes and for failed ones by how far from the goal they end, and in how many
+    runs the failed episodes end with the higher D. Empty when no group has them."""
+    edges = [0.0] + DISTANCE_BINS + [np.inf]
+    names = [f"successful (< {edges[1]:g} from the goal)"] + \
+        [f"failed, {a:g}-{b:g}" for a, b in zip(edges[1:-2], edges[2:-1])] + \
+        [f"failed, > {edges[-2]:g}"]
     table = []
     for label, runs in curve_groups(by_demos, 10):
-        evaluated = [eval_rewards(r) for r in runs] if label in IMITATION else [None]
-        if not all(evaluated):
+        evaluated = [eval_episodes(r) for r in runs] if label in IMITATION else [None]
+        if any(e is None for e in evaluated):
             continue
-        ends = {k: [np.mean([np.mean(e[-last:]) for e in by_kind[k]]) if by_kind[k] else None
-                    for by_kind in evaluated] for k in ("success", "failure")}
-        both = [(s, f) for s, f in zip(ends["success"], ends["failure"])
-                if s is not None and f is not None]
-        counts = [sum(len(by_kind[k]) for by_kind in evaluated) for k in ("success", "failure")]
-        cells = ["%.2f +- %.2f" % mean_std([v for v in ends[k] if v is not None])
-                 if any(v is not None for v in ends[k]) else "-" for k in ("success", "failure")]
-        table.append(f"| {label} | {len(runs)} | {counts[0]} / {counts[1]} | {cells[0]} | "
-                     f"{cells[1]} | {sum(f > s for s, f in both)} of {len(both)} |")
+        cells = []
+        for low, high in zip(edges[:-1], edges[1:]):
+            ends = [(np.mean(e.d[-last:]), np.mean(e.gripper[-last:]) if e.gripper else np.nan)
+                    for episodes in evaluated for e in episodes if low <= e.distance < high]
+            cells.append("-" if not ends else "%.2f (%d, %+.2f)" % (
+                np.mean([d for d, _ in ends]), len(ends), np.mean([g for _, g in ends])))
+        # per run: do its failed episodes end with a higher mean D than its successful ones?
+        pairs = [[np.mean([np.mean(d[-last:]) for d in by_outcome(e)[k]]) for k in
+                  ("success", "failure")] for e in evaluated if all(by_outcome(e).values())]
+        table.append(f"| {label} | {len(runs)} | " + " | ".join(cells) +
+                     f" | {sum(f > s for s, f in pairs)} of {len(pairs)} |")
     if not table:
         return []
     return [f"### {task}, 10 demos: D at the end of the evaluation episodes", "",
-            f"| group | runs | episodes successful / failed | D, last {last} steps, successful | "
-            f"D, last {last} steps, failed | runs where failed episodes end higher |",
-            "|---|---|---|---|---|---|"] + table + [""]
+            f"Each cell: D over an episode's last {last} steps, mean over the episodes of all runs "
+            "(episodes, mean gripper command over the same steps), by where the episode ends.", "",
+            "| group | runs | " + " | ".join(names) + " | runs where failed episodes end higher |",
+            "|---|---|" + "---|" * len(names) + "---|"] + table + [""]
 
 
 def main():

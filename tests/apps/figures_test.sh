@@ -83,8 +83,9 @@ grep -q "^goalgail,\"all runs, evaluation episodes\",failure,1,0.5,0.1,2" "$fig6
 grep -q "^goalgail,\"all runs, evaluation episodes\",success,0,0.2,0.0,2" "$fig6"
 grep -q "^cf-goalgail,\"all runs, evaluation episodes\",expert,2,0.8,0.0,2" "$fig6"
 grep -q "^### FetchPush, 10 demos: D at the end of the evaluation episodes" "$summary"
-grep -q "| goalgail | 2 | 2 / 2 | 0.20 +- 0.00 | 0.50 +- 0.10 | 2 of 2 |" "$summary"
-grep -q "| cf-goalgail | 2 | 2 / 2 | 0.20 +- 0.00 | 0.90 +- 0.10 | 2 of 2 |" "$summary"
+# (successful episodes end 0.01 from the goal, failed ones 0.3; gripper command -1 throughout)
+grep -q "| goalgail | 2 | 0.20 (2, -1.00) | - | - | 0.50 (2, -1.00) | 2 of 2 |" "$summary"
+grep -q "| cf-goalgail | 2 | 0.20 (2, -1.00) | - | - | 0.90 (2, -1.00) | 2 of 2 |" "$summary"
 # a second run writes the same bytes
 cp -r "$work/results/figures" "$work/first" && cp "$summary" "$work/first.md"
 "$python" "$src/experiments/figures.py" "$work/results"
@@ -98,6 +99,6 @@ rm "$work/results/goalgail/push-d5-s0/eval.json" "$work/results/goalgail/push-s1
 grep -q "^goalgail,10,0.5,0.1,2" "$work/results/figures/fig7_push.csv"
 grep -q "^goalgail,\"all runs, last epoch\",failure,1,0.5,0.1,2" "$fig6"
 grep -q "^cf-goalgail,\"all runs, evaluation episodes\",failure,1,0.9,0.1,2" "$fig6"
-if grep -q "^| goalgail | 2 | 2 / 2 |" "$summary"; then echo "goalgail's D row without eval_rewards"; exit 1; fi
-grep -q "^| cf-goalgail | 2 | 2 / 2 |" "$summary"
+if grep -q "^| goalgail | 2 | 0.20" "$summary"; then echo "goalgail's D row without eval_rewards"; exit 1; fi
+grep -q "^| cf-goalgail | 2 | 0.20" "$summary"
 echo "figures: table and figures reproduced from the fixture"
