@@ -21,6 +21,7 @@ import fcntl
 import itertools
 import json
 import os
+import shutil
 import subprocess
 import sys
 import threading
@@ -174,6 +175,9 @@ def main():
     if args.status:
         print_status(configs, args)
         return
+    if not args.dry_run and shutil.which(args.cfgail) is None:
+        sys.exit(f"sweep: --cfgail {args.cfgail}: not an executable file (build it, or name the "
+                 "cfgail binary)")
     # held (not read) until the sweep ends
     locks = [] if args.dry_run else \
         [lock_root(root) for root in dict.fromkeys(cfg["root"] for cfg in configs)]

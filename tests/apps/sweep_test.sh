@@ -41,6 +41,11 @@ grep -q '^   0/2 epochs runs/tiny/FetchReach-goalgail-2demos-s1$' status.txt &&
   grep -q '^\[1/1\] finished runs/tiny/FetchReach-goalgail-2demos-s1 ' third.txt &&
   [ -f runs/tiny/demos/FetchReach-2-s1/data/main_data.hdf5 ] ||
   { echo "two configs as one queue:"; cat third.txt; exit 1; }
+# a cfgail binary that is not there is a clear error, before anything starts
+if "$python" "$src/experiments/sweep.py" "$src/experiments/tiny_sweep.json" --cfgail ./no-cfgail \
+    > missing.txt 2>&1 || ! grep -q "^sweep: --cfgail ./no-cfgail: not an executable file" missing.txt; then
+  echo "a missing binary:"; cat missing.txt; exit 1
+fi
 # a second sweep in a root where one runs is refused
 "$python" -c 'import fcntl, subprocess, sys
 lock = open("runs/tiny/.sweep.lock", "w"); fcntl.flock(lock, fcntl.LOCK_EX)
