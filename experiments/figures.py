@@ -210,11 +210,12 @@ def eval_episodes(run):
                 rows = collections.defaultdict(list)
                 for row in csv.DictReader(f):
                     rows[row["episode"]].append(row)
-            gripper = [k for k in next(iter(rows.values()))[0] if k.startswith("a")][-1:] \
-                if rows else []
+            # the action's columns a0, a1, ...: the last one is the gripper's
+            header = next(iter(rows.values()))[0] if rows else {}
+            actions = [k for k in header if k[:1] == "a" and k[1:].isdigit()]
             return [EvalEpisode(r[0]["success"] == "1", [float(x["d"]) for x in r],
                                 float(r[-1]["goal_distance"]),
-                                [float(x[gripper[0]]) for x in r] if gripper else [])
+                                [float(x[actions[-1]]) for x in r] if actions else [])
                     for r in rows.values()]
     return None
 
@@ -414,8 +415,9 @@ def end_reward_lines(task, by_demos, last=10):
             cells.append("-" if not ends else "%.2f (%d, %+.2f)" % (
                 np.mean([d for d, _ in ends]), len(ends), np.mean([g for _, g in ends])))
         # per run: do its failed episodes end with a higher mean D than its successful ones?
-        pairs = [[np.mean([np.mean(d[-last:]) for d in by_outcome(e)[k]]) for k in
-                  ("success", "failure")] for e in evaluated if all(by_outcome(e).values())]
+        outcomes = [by_outcome(e) for e in evaluated]
+        pairs = [[np.mean([np.mean(d[-last:]) for d in o[k]]) for k in ("success", "failure")]
+                 for o in outcomes if all(o.values())]
         table.append(f"| {label} | {len(runs)} | " + " | ".join(cells) +
                      f" | {sum(f > s for s, f in pairs)} of {len(pairs)} |")
     if not table:
