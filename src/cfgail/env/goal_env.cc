@@ -7,7 +7,6 @@
 #include "cfgail/env/fetch_env.h"
 
 namespace cfgail::env {
-namespace {
 
 double GoalDistance(const double* achieved, const double* desired, int goal_dim) {
   double sum = 0.0;
@@ -17,8 +16,6 @@ double GoalDistance(const double* achieved, const double* desired, int goal_dim)
   }
   return std::sqrt(sum);
 }
-
-}  // namespace
 
 void SparseGoalReward(const double* achieved, const double* desired, int n, int goal_dim,
                       double threshold, double* reward) {

@@ -50,6 +50,8 @@ class GoalEnv {
 // achieved, desired [n, goal_dim]; reward [n].
 void SparseGoalReward(const double* achieved, const double* desired, int n, int goal_dim,
                       double threshold, double* reward);
+// ||achieved - desired|| for one goal pair of `goal_dim` values.
+double GoalDistance(const double* achieved, const double* desired, int goal_dim);
 // ||achieved - desired|| < threshold for one goal pair of `goal_dim` values.
 bool GoalReached(const double* achieved, const double* desired, int goal_dim, double threshold);
 

@@ -1,7 +1,5 @@
 #include "cfgail/train/config.h"
 
-#include <algorithm>
-
 #include "cfgail/core/error.h"
 #include "cfgail/env/goal_env.h"
 

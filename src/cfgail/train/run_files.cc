@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "cfgail/core/files.h"
+#include "cfgail/env/goal_env.h"
 
 namespace cfgail::train {
 
@@ -70,12 +71,8 @@ void WriteEvalRewards(const std::filesystem::path& path, const std::vector<data:
     const data::Episode& e = episodes[i];
     const int gd = e.goal_dim;
     for (int t = 0; t < e.Steps(); ++t) {
-      double d2 = 0.0;
-      for (int k = 0; k < gd; ++k) {
-        d2 += std::pow(e.achieved_goals[(t + 1) * gd + k] - e.desired_goals[t * gd + k], 2);
-      }
       out << i << "," << (e.FinalSuccess() ? 1 : 0) << "," << t << "," << rewards[i].at(t) << ","
-          << std::sqrt(d2);
+          << env::GoalDistance(&e.achieved_goals[(t + 1) * gd], &e.desired_goals[t * gd], gd);
       for (int k = 0; k < ad; ++k) out << "," << e.actions[t * ad + k];
       out << "\n";
     }
