@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Copies what a finished (or interrupted) run directory holds for results/ into DEST: the resolved
-# config, run.json (command, commit), progress.csv, the reward CSVs, eval.json and eval_rewards.csv
-# (gzipped, without a timestamp); never the checkpoint, buffers or demos.
+# config, run.json (command, commit), progress.csv, the reward CSVs, eval.json, eval_rewards.csv and
+# eval_goal_probe.csv (gzipped, without a timestamp); never the checkpoint, buffers or demos.
 # Usage: experiments/collect_run.sh RUN_DIR DEST_DIR
 set -euo pipefail
 run=${1:?usage: collect_run.sh RUN_DIR DEST_DIR}
@@ -11,9 +11,13 @@ mkdir -p "$dest"
 for f in config.json run.json progress.csv eval.json curve.png; do
   [ -f "$run/$f" ] && cp "$run/$f" "$dest/"
 done
-# eval_rewards.csv only when the last evaluation wrote it (eval.json names it)
-grep -q '"rewards"' "$run/eval.json" 2>/dev/null &&
-  gzip -n -c "$run/eval_rewards.csv" > "$dest/eval_rewards.csv.gz"
+# eval_rewards.csv and eval_goal_probe.csv only when the last evaluation wrote them (eval.json
+# names them)
+for key in rewards:eval_rewards goal_probe:eval_goal_probe; do
+  if grep -q "\"${key%%:*}\"" "$run/eval.json" 2>/dev/null; then
+    gzip -n -c "$run/${key#*:}.csv" > "$dest/${key#*:}.csv.gz"
+  fi
+done
 if [ -d "$run/rewards" ]; then
   mkdir -p "$dest/rewards" && cp "$run"/rewards/*.csv "$dest/rewards/" 2>/dev/null || true
 fi

@@ -17,9 +17,12 @@ CSV of what it plots:
   fig7_<task>.png      final success against the number of demos, when several counts ran (Fig. 7)
   cf_quality_<task>.png  |a' - expert(s, g')| of counterfactual actions, with and without abduction
   ablation_<task>.png  cf-goalgail variants (sigma, source) beside the defaults, when they ran
+  goal_probe_<task>.png  D along the demonstrations with their own goal and with other goals,
+                       against how far those are (the runs' eval_goal_probe from `cfgail eval
+                       --rewards`)
 and SUMMARY.md (default RESULTS_DIR/SUMMARY.md) with one table per task and demo count, and one of
 D at the end of the evaluation episodes, successful and failed by how far from the goal they end,
-where the runs have eval_rewards.
+where the runs have eval_rewards, and one of the goal probe, where they have it.
 Running it twice gives the same files.
 """
 import argparse
@@ -370,9 +373,113 @@ def figure_ablation(task, by_demos, out):
     return True
 
 
+# goal shifts |g' - g| that split the goal-sensitivity probe's rows
+SHIFT_BINS = [0.05, 0.1, 0.2, 0.3]
+
+
+def goal_probe(run):
+    """The run's eval_goal_probe.csv (`cfgail eval --rewards`; results/ keeps it gzipped) as
+    (own, shifted): D along each demo with its own goal [demos], and (goal_shift, D) with each
+    evaluation episode's goal in its place; None when it has none."""
+    for name, opener in (("eval_goal_probe.csv.gz", gzip.open), ("eval_goal_probe.csv", open)):
+        path = os.path.join(run, name)
+        if os.path.exists(path):
+            with opener(path, "rt", newline="") as f:
+                rows = list(csv.DictReader(f))
+            own = [float(r["d_mean"]) for r in rows if r["goal_episode"] == "-1"]
+            shifted = [(float(r["goal_shift"]), float(r["d_mean"])) for r in rows
+                       if r["goal_episode"] != "-1"]
+            return own, shifted
+    return None
+
+
+def probe_bins(probe):
+    """Mean D of one run's probe: its own goal, then per SHIFT_BINS bin (NaN for an empty bin)."""
+    own, shifted = probe
+    edges = [0.0] + SHIFT_BINS + [np.inf]
+    cells = [np.mean(own)]
+    for low, high in zip(edges[:-1], edges[1:]):
+        ds = [d for shift, d in shifted if low <= shift < high]
+        cells.append(np.mean(ds) if ds else np.nan)
+    return cells
+
+
+def probe_groups(by_demos):
+    """[(label, [probe_bins per run])] of the 10-demo imitation groups whose runs all have a
+    goal probe."""
+    groups = []
+    for label, runs in curve_groups(by_demos, 10):
+        probes = [goal_probe(r) for r in runs] if label in IMITATION else [None]
+        if all(p is not None for p in probes):
+            groups.append((label, [probe_bins(p) for p in probes]))
+    return groups
+
+
+def probe_bin_names():
+    edges = [0.0] + SHIFT_BINS
+    return ["own goal"] + [f"{a:g}-{b:g}" for a, b in zip(edges[:-1], edges[1:])] + \
+        [f"> {edges[-1]:g}"]
+
+
+def figure_goal_probe(task, by_demos, out):
+    """D along the demonstrations with their own goal and with the evaluation episodes' goals in
+    its place, against how far that goal is from their own (mean, std over runs, 10 demos)."""
+    groups = probe_groups(by_demos)
+    if not groups:
+        return False
+    names = probe_bin_names()
+    fig, ax = plt.subplots(figsize=(6, 4))
+    rows = []
+    for label, per_run in groups:
+        cells = np.array(per_run)
+        # a bin no run's goals fall in stays NaN: no point drawn, an empty CSV cell
+        filled = ~np.isnan(cells).all(axis=0)
+        ms, ss = np.full(len(names), np.nan), np.full(len(names), np.nan)
+        ms[filled] = np.nanmean(cells[:, filled], axis=0)
+        ss[filled] = np.nanstd(cells[:, filled], axis=0)
+        ax.errorbar(np.arange(len(names)), ms, yerr=ss, marker="o", capsize=3,
+                    label=f"{label} ({len(per_run)} runs)")
+        rows += [(label, n, round(m, 6), round(s, 6), len(per_run))
+                 for n, m, s, f in zip(names, ms, ss, filled) if f]
+    ax.set_xticks(np.arange(len(names)), names)
+    ax.set_xlabel("goal given to the demonstration: its own, or one this far from it")
+    ax.set_ylabel("D(s_t, g', a_t), mean over the demo's steps")
+    ax.set_title(f"{task}, 10 demos: D on the demonstrations under other goals")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    save_figure(fig, out, ["group", "goal", "mean", "std", "runs"], rows)
+    return True
+
+
+def goal_probe_lines(task, by_demos):
+    """Markdown lines: the goal probe's mean D per goal shift (mean +- std over runs) per 10-demo
+    imitation group, and how much D falls from the own goal to the farthest shifts."""
+    groups = probe_groups(by_demos)
+    if not groups:
+        return []
+    names = probe_bin_names()
+    lines = [f"### {task}, 10 demos: D on the demonstrations under other goals", "",
+             "Each cell: D along a demonstration, mean over its steps, with its own goal or with "
+             "an evaluation episode's goal this far from it in place (mean +- std over runs of "
+             "each run's mean over its demos and the 100 goals); fall: own goal minus the farthest "
+             "shift.", "",
+             "| group | runs | " + " | ".join(names) + " | fall |",
+             "|---|---|" + "---|" * len(names) + "---|"]
+    for label, per_run in groups:
+        cells = np.array(per_run)
+        stats = ["-" if np.isnan(c).all() else "%.2f +- %.2f" % (np.nanmean(c), np.nanstd(c))
+                 for c in cells.T]
+        fall = cells[:, 0] - cells[:, -1]
+        lines.append(f"| {label} | {len(per_run)} | " + " | ".join(stats) + " | " +
+                     ("-" if np.isnan(fall).all() else
+                      "%.2f +- %.2f" % (np.nanmean(fall), np.nanstd(fall))) + " |")
+    return lines + [""]
+
+
 # the figures of a task: file stem and the function drawing it (False: no data for it)
 FIGURES = [("fig4", figure_4), ("fig5", figure_5), ("fig6", figure_6), ("fig7", figure_7),
-           ("cf_quality", figure_cf_quality), ("ablation", figure_ablation)]
+           ("cf_quality", figure_cf_quality), ("ablation", figure_ablation),
+           ("goal_probe", figure_goal_probe)]
 
 
 def summary_tables(task, by_demos):
@@ -448,7 +555,8 @@ def main():
                "group; steps to 0.5 / 0.9: where the mean curve first reaches them.", ""]
     made = []
     for task, by_demos in sorted(group_runs(runs).items()):
-        summary += summary_tables(task, by_demos) + end_reward_lines(task, by_demos)
+        summary += summary_tables(task, by_demos) + end_reward_lines(task, by_demos) + \
+            goal_probe_lines(task, by_demos)
         slug = task.replace("Fetch", "").lower()
         for stem, draw in FIGURES:
             name = f"{stem}_{slug}.png"

@@ -127,7 +127,8 @@ void AddEvalCommand(CLI::App& app) {
   cmd->add_flag("--json", *json, "Print the result as one JSON object");
   cmd->add_flag("--rewards", *rewards,
                 "Also write DIR/eval_rewards.csv: D(s_t, g, a_t), the goal distance and a_t at "
-                "every step of every episode (goalgail, cf-goalgail)");
+                "every step of every episode, and DIR/eval_goal_probe.csv: D along each demo "
+                "with its own goal and with each episode's goal instead (goalgail, cf-goalgail)");
   cmd->callback([=] {
     const Json result = train::EvaluateRun(*dir, *episodes, *seed, *rewards);
     if (*json) {
@@ -139,6 +140,10 @@ void AddEvalCommand(CLI::App& app) {
                   result["success_rate"].get<double>(), *episodes);
       if (result.contains("rewards")) {
         std::printf("D along every step: %s\n", result["rewards"].get<std::string>().c_str());
+        std::printf("D on the demos: %.3f with their own goals, %.3f with the episodes' goals (%s)\n",
+                    result["d_demo_own_goal"].get<double>(),
+                    result["d_demo_other_goals"].get<double>(),
+                    result["goal_probe"].get<std::string>().c_str());
       } else if (*rewards) {
         std::printf("no D along the steps: %s has no discriminator\n",
                     result["method"].get<std::string>().c_str());

@@ -118,12 +118,15 @@ TEST(CliTest, TrainResumeEval) {
   r = RunCli("eval " + run.string() + " --episodes 2 --json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(Json::parse(r.output.substr(r.output.rfind('{')))["epoch"], 3);
-  // --rewards: D along every step, named in the output
+  // --rewards: D along every step and the goal probe, named in the output
   r = RunCli("eval " + run.string() + " --episodes 2 --rewards");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("D along every step: " + (run / "eval_rewards.csv").string()),
             std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(run / "eval_rewards.csv"));
+  EXPECT_NE(r.output.find("with the episodes' goals (" + (run / "eval_goal_probe.csv").string()),
+            std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(run / "eval_goal_probe.csv"));
   // run.json holds each call's whole command line
   std::ifstream run_json(run / "run.json");
   const Json calls = Json::parse(run_json);

@@ -9,7 +9,9 @@
 #include "cfgail/core/error.h"
 #include "cfgail/core/files.h"
 #include "cfgail/core/json.h"
+#include "cfgail/env/goal_env.h"
 #include "cfgail/train/build_commit.h"
+#include "cfgail/train/run_files.h"
 #include "cfgail/train/trainer.h"
 
 namespace cfgail::train {
@@ -118,6 +120,46 @@ TEST_P(ResumeTest, StopAndResumeGivesTheSameRun) {
     }
     EXPECT_EQ(rows, 3 * 50);
     EXPECT_DOUBLE_EQ(successes / 3.0, eval["success_rate"].get<double>());
+  }
+  // the goal probe: each demo with its own goal, then with each evaluation episode's goal, the
+  // shift being the distance between the two goals, the own-goal row D along the demo itself
+  EXPECT_EQ(fs::exists(straight / "eval_goal_probe.csv"), method != "her");
+  if (method != "her") {
+    EXPECT_EQ(eval["goal_probe"], (straight / "eval_goal_probe.csv").string());
+    auto trainer = Trainer::Resume(straight);
+    const std::vector<data::Episode> tests = trainer->TestEpisodes(3, 11);
+    const std::vector<data::Episode>& demos = trainer->Demos();
+    ASSERT_EQ(demos.size(), 2u);
+    std::istringstream csv(ReadFile(straight / "eval_goal_probe.csv"));
+    std::string line;
+    std::getline(csv, line);
+    EXPECT_EQ(line, "demo,goal_episode,goal_shift,d_mean");
+    int rows = 0;
+    double own_sum = 0, other_sum = 0;
+    while (std::getline(csv, line)) {
+      int demo = 0, goal_episode = 0;
+      double shift = 0, d = 0;
+      ASSERT_EQ(std::sscanf(line.c_str(), "%d,%d,%lf,%lf", &demo, &goal_episode, &shift, &d), 4);
+      ASSERT_EQ(demo, rows / 4);
+      ASSERT_EQ(goal_episode, rows % 4 - 1);
+      EXPECT_GT(d, 0.0);
+      EXPECT_LT(d, 1.0);
+      if (goal_episode < 0) {
+        EXPECT_EQ(shift, 0.0);
+        const std::vector<float> along = trainer->EpisodeRewards(demos[demo]);
+        EXPECT_NEAR(d, MeanStd(along).first, 1e-5) << line;
+        own_sum += d;
+      } else {
+        const int gd = demos[demo].goal_dim;
+        EXPECT_NEAR(shift, env::GoalDistance(tests[goal_episode].desired_goals.data(),
+                                             demos[demo].desired_goals.data(), gd), 1e-5) << line;
+        other_sum += d;
+      }
+      ++rows;
+    }
+    EXPECT_EQ(rows, 2 * 4);
+    EXPECT_NEAR(eval["d_demo_own_goal"].get<double>(), own_sum / 2, 1e-5);
+    EXPECT_NEAR(eval["d_demo_other_goals"].get<double>(), other_sum / 6, 1e-5);
   }
   // run.json: the build's commit, and one record of the resume with the epoch it started at
   const Json run = ReadJsonFile(resumed / "run.json");

@@ -80,6 +80,22 @@ void WriteEvalRewards(const std::filesystem::path& path, const std::vector<data:
   WriteFileAtomic(path, out.str());
 }
 
+data::Episode WithDesiredGoal(const data::Episode& episode, const double* goal) {
+  data::Episode moved = episode;
+  const int gd = episode.goal_dim;
+  for (size_t i = 0; i < moved.desired_goals.size(); ++i) moved.desired_goals[i] = goal[i % gd];
+  return moved;
+}
+
+void WriteGoalProbe(const std::filesystem::path& path, const std::vector<GoalProbeRow>& rows) {
+  std::ostringstream out;
+  out << std::setprecision(6) << "demo,goal_episode,goal_shift,d_mean\n";
+  for (const GoalProbeRow& r : rows) {
+    out << r.demo << "," << r.goal_episode << "," << r.goal_shift << "," << r.d_mean << "\n";
+  }
+  WriteFileAtomic(path, out.str());
+}
+
 std::pair<double, double> MeanStd(const std::vector<float>& values) {
   if (values.empty()) {
     const double nan = std::numeric_limits<double>::quiet_NaN();

@@ -34,6 +34,21 @@ void WriteTrajectoryRewards(const std::filesystem::path& path,
 void WriteEvalRewards(const std::filesystem::path& path, const std::vector<data::Episode>& episodes,
                       const std::vector<std::vector<float>>& rewards);
 
+// One row of the goal-sensitivity probe of D: D along a demonstration with a goal g' in place of
+// its own desired goal g.
+struct GoalProbeRow {
+  int demo = 0;
+  int goal_episode = -1;    // the evaluation episode whose goal is g'; -1: the demo's own goal
+  double goal_shift = 0.0;  // |g' - g|
+  double d_mean = 0.0;      // mean over the demo's steps of D(s_t, g', a_t)
+};
+
+// A copy of `episode` whose desired goal is `goal` [goal_dim] at every observation.
+data::Episode WithDesiredGoal(const data::Episode& episode, const double* goal);
+
+// eval_goal_probe.csv: demo, goal_episode, goal_shift, d_mean, one row per GoalProbeRow.
+void WriteGoalProbe(const std::filesystem::path& path, const std::vector<GoalProbeRow>& rows);
+
 // mean and population std of values (NaN, NaN when empty)
 std::pair<double, double> MeanStd(const std::vector<float>& values);
 

@@ -390,6 +390,33 @@ std::vector<float> Trainer::EpisodeRewards(const data::Episode& episode) {
   return impl_->agent->EpisodeRewards(episode);
 }
 
+const std::vector<data::Episode>& Trainer::Demos() const { return impl_->demos; }
+
+namespace {
+
+// The goal-sensitivity probe: mean D along each demo with its own goal, then with the goal of
+// each of `goal_sources` in its place. A D that rewards reaching the goal scores a demo lower
+// under a goal it does not reach.
+std::vector<GoalProbeRow> ProbeGoals(Trainer& trainer, const std::vector<data::Episode>& goal_sources) {
+  std::vector<GoalProbeRow> rows;
+  const std::vector<data::Episode>& demos = trainer.Demos();
+  auto mean_d = [&](const data::Episode& e) { return MeanStd(trainer.EpisodeRewards(e)).first; };
+  for (size_t i = 0; i < demos.size(); ++i) {
+    const data::Episode& demo = demos[i];
+    const double* own = demo.desired_goals.data();
+    rows.push_back({static_cast<int>(i), -1, 0.0, mean_d(demo)});
+    for (size_t j = 0; j < goal_sources.size(); ++j) {
+      const double* other = goal_sources[j].desired_goals.data();
+      rows.push_back({static_cast<int>(i), static_cast<int>(j),
+                      env::GoalDistance(other, own, demo.goal_dim),
+                      mean_d(WithDesiredGoal(demo, other))});
+    }
+  }
+  return rows;
+}
+
+}  // namespace
+
 Json EvaluateRun(const fs::path& run_dir, int episodes, uint64_t seed, bool write_rewards) {
   if (episodes <= 0) throw Error("--episodes must be positive, got " + std::to_string(episodes));
   std::unique_ptr<Trainer> trainer = Trainer::Resume(run_dir);
@@ -406,6 +433,13 @@ Json EvaluateRun(const fs::path& run_dir, int episodes, uint64_t seed, bool writ
     for (const data::Episode& e : tests) rewards.push_back(trainer->EpisodeRewards(e));
     WriteEvalRewards(run_dir / "eval_rewards.csv", tests, rewards);
     result["rewards"] = (run_dir / "eval_rewards.csv").string();
+    const std::vector<GoalProbeRow> probe = ProbeGoals(*trainer, tests);
+    WriteGoalProbe(run_dir / "eval_goal_probe.csv", probe);
+    std::vector<float> own, other;
+    for (const GoalProbeRow& r : probe) (r.goal_episode < 0 ? own : other).push_back(r.d_mean);
+    result["goal_probe"] = (run_dir / "eval_goal_probe.csv").string();
+    result["d_demo_own_goal"] = MeanStd(own).first;
+    result["d_demo_other_goals"] = MeanStd(other).first;
   }
   WriteJsonFile(run_dir / "eval.json", result);
   return result;

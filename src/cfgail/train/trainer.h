@@ -45,6 +45,8 @@ class Trainer {
   double Evaluate(int episodes, uint64_t seed);
   // D(s_t, g, a_t) [T] along an episode; empty for her (no discriminator).
   std::vector<float> EpisodeRewards(const data::Episode& episode);
+  // the run's demonstrations (its demos/ dataset)
+  const std::vector<data::Episode>& Demos() const;
 
  private:
   struct Impl;
@@ -55,7 +57,10 @@ class Trainer {
 // Loads the checkpoint of `run_dir`, runs `episodes` deterministic test episodes (seeds from
 // `seed`) and writes <run_dir>/eval.json. Returns {"success_rate", "episodes", "epoch", ...}.
 // With write_rewards, a run with a discriminator also gets <run_dir>/eval_rewards.csv, D along
-// every one of these episodes (WriteEvalRewards), named in the result as "rewards".
+// every one of these episodes (WriteEvalRewards), named in the result as "rewards", and
+// <run_dir>/eval_goal_probe.csv, D along each demo with its own goal and with each evaluation
+// episode's goal (WriteGoalProbe), named as "goal_probe" beside the two means "d_demo_own_goal"
+// and "d_demo_other_goals".
 Json EvaluateRun(const std::filesystem::path& run_dir, int episodes, uint64_t seed,
                  bool write_rewards = false);
 
