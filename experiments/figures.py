@@ -377,27 +377,28 @@ def figure_ablation(task, by_demos, out):
 SHIFT_BINS = [0.05, 0.1, 0.2, 0.3]
 
 
+# the goal probe's columns: D along the whole demo, and over its last steps (the object at g)
+PROBE_MEASURES = [("d_mean", "all steps"), ("d_end", "last 10 steps")]
+
+
 def goal_probe(run):
-    """The run's eval_goal_probe.csv (`cfgail eval --rewards`; results/ keeps it gzipped) as
-    (own, shifted): D along each demo with its own goal [demos], and (goal_shift, D) with each
-    evaluation episode's goal in its place; None when it has none."""
+    """The rows of the run's eval_goal_probe.csv (`cfgail eval --rewards`; results/ keeps it
+    gzipped): D along each demo with its own goal (goal_episode -1) and with each evaluation
+    episode's goal in its place; None when it has none."""
     for name, opener in (("eval_goal_probe.csv.gz", gzip.open), ("eval_goal_probe.csv", open)):
         path = os.path.join(run, name)
         if os.path.exists(path):
             with opener(path, "rt", newline="") as f:
-                rows = list(csv.DictReader(f))
-            own = [float(r["d_mean"]) for r in rows if r["goal_episode"] == "-1"]
-            shifted = [(float(r["goal_shift"]), float(r["d_mean"])) for r in rows
-                       if r["goal_episode"] != "-1"]
-            return own, shifted
+                return list(csv.DictReader(f))
     return None
 
 
-def probe_bins(probe):
-    """Mean D of one run's probe: its own goal, then per SHIFT_BINS bin (NaN for an empty bin)."""
-    own, shifted = probe
+def probe_bins(rows, column):
+    """Mean `column` of one run's probe rows: with the own goals, then per SHIFT_BINS bin of the
+    goal shift (NaN for an empty bin)."""
     edges = [0.0] + SHIFT_BINS + [np.inf]
-    cells = [np.mean(own)]
+    cells = [np.mean([float(r[column]) for r in rows if r["goal_episode"] == "-1"])]
+    shifted = [(float(r["goal_shift"]), float(r[column])) for r in rows if r["goal_episode"] != "-1"]
     for low, high in zip(edges[:-1], edges[1:]):
         ds = [d for shift, d in shifted if low <= shift < high]
         cells.append(np.mean(ds) if ds else np.nan)
@@ -405,13 +406,14 @@ def probe_bins(probe):
 
 
 def probe_groups(by_demos):
-    """[(label, [probe_bins per run])] of the 10-demo imitation groups whose runs all have a
-    goal probe."""
+    """[(label, {column: array [runs, bins]})] of the 10-demo imitation groups whose runs all have
+    a goal probe, for each of PROBE_MEASURES."""
     groups = []
     for label, runs in curve_groups(by_demos, 10):
         probes = [goal_probe(r) for r in runs] if label in IMITATION else [None]
         if all(p is not None for p in probes):
-            groups.append((label, [probe_bins(p) for p in probes]))
+            groups.append((label, {c: np.array([probe_bins(p, c) for p in probes])
+                                   for c, _ in PROBE_MEASURES}))
     return groups
 
 
@@ -421,58 +423,65 @@ def probe_bin_names():
         [f"> {edges[-1]:g}"]
 
 
+def nan_mean_std(cells):
+    """Mean and std over runs (axis 0) of each bin, NaN where no run has a value."""
+    filled = ~np.isnan(cells).all(axis=0)
+    ms, ss = np.full(cells.shape[1], np.nan), np.full(cells.shape[1], np.nan)
+    ms[filled] = np.nanmean(cells[:, filled], axis=0)
+    ss[filled] = np.nanstd(cells[:, filled], axis=0)
+    return ms, ss
+
+
 def figure_goal_probe(task, by_demos, out):
-    """D along the demonstrations with their own goal and with the evaluation episodes' goals in
-    its place, against how far that goal is from their own (mean, std over runs, 10 demos)."""
+    """D along the demonstrations (all steps; the last ones) with their own goal and with the
+    evaluation episodes' goals in its place, against how far that goal is from their own (mean,
+    std over runs, 10 demos)."""
     groups = probe_groups(by_demos)
     if not groups:
         return False
     names = probe_bin_names()
-    fig, ax = plt.subplots(figsize=(6, 4))
+    fig, axes = plt.subplots(1, len(PROBE_MEASURES), figsize=(11, 4), sharey=True)
     rows = []
-    for label, per_run in groups:
-        cells = np.array(per_run)
-        # a bin no run's goals fall in stays NaN: no point drawn, an empty CSV cell
-        filled = ~np.isnan(cells).all(axis=0)
-        ms, ss = np.full(len(names), np.nan), np.full(len(names), np.nan)
-        ms[filled] = np.nanmean(cells[:, filled], axis=0)
-        ss[filled] = np.nanstd(cells[:, filled], axis=0)
-        ax.errorbar(np.arange(len(names)), ms, yerr=ss, marker="o", capsize=3,
-                    label=f"{label} ({len(per_run)} runs)")
-        rows += [(label, n, round(m, 6), round(s, 6), len(per_run))
-                 for n, m, s, f in zip(names, ms, ss, filled) if f]
-    ax.set_xticks(np.arange(len(names)), names)
-    ax.set_xlabel("goal given to the demonstration: its own, or one this far from it")
-    ax.set_ylabel("D(s_t, g', a_t), mean over the demo's steps")
-    ax.set_title(f"{task}, 10 demos: D on the demonstrations under other goals")
-    ax.grid(alpha=0.3)
-    ax.legend()
-    save_figure(fig, out, ["group", "goal", "mean", "std", "runs"], rows)
+    for ax, (column, steps) in zip(axes, PROBE_MEASURES):
+        for label, cells in groups:
+            ms, ss = nan_mean_std(cells[column])
+            runs = len(cells[column])
+            # a bin no run's goals fall in stays NaN: no point drawn, no CSV row
+            ax.errorbar(np.arange(len(names)), ms, yerr=ss, marker="o", capsize=3,
+                        label=f"{label} ({runs} runs)")
+            rows += [(label, steps, n, round(m, 6), round(s, 6), runs)
+                     for n, m, s in zip(names, ms, ss) if not np.isnan(m)]
+        ax.set_xticks(np.arange(len(names)), names)
+        ax.set_xlabel("goal given to the demonstration: its own, or one this far from it")
+        ax.set_title(f"D(s_t, g', a_t), mean over the demo's {steps}")
+        ax.grid(alpha=0.3)
+    axes[0].legend()
+    fig.suptitle(f"{task}, 10 demos: D on the demonstrations under other goals")
+    save_figure(fig, out, ["group", "steps", "goal", "mean", "std", "runs"], rows)
     return True
 
 
 def goal_probe_lines(task, by_demos):
     """Markdown lines: the goal probe's mean D per goal shift (mean +- std over runs) per 10-demo
-    imitation group, and how much D falls from the own goal to the farthest shifts."""
+    imitation group and measure, and how much D falls from the own goal to the farthest shifts."""
     groups = probe_groups(by_demos)
     if not groups:
         return []
     names = probe_bin_names()
     lines = [f"### {task}, 10 demos: D on the demonstrations under other goals", "",
-             "Each cell: D along a demonstration, mean over its steps, with its own goal or with "
-             "an evaluation episode's goal this far from it in place (mean +- std over runs of "
-             "each run's mean over its demos and the 100 goals); fall: own goal minus the farthest "
-             "shift.", "",
-             "| group | runs | " + " | ".join(names) + " | fall |",
-             "|---|---|" + "---|" * len(names) + "---|"]
-    for label, per_run in groups:
-        cells = np.array(per_run)
-        stats = ["-" if np.isnan(c).all() else "%.2f +- %.2f" % (np.nanmean(c), np.nanstd(c))
-                 for c in cells.T]
-        fall = cells[:, 0] - cells[:, -1]
-        lines.append(f"| {label} | {len(per_run)} | " + " | ".join(stats) + " | " +
-                     ("-" if np.isnan(fall).all() else
-                      "%.2f +- %.2f" % (np.nanmean(fall), np.nanstd(fall))) + " |")
+             "Each cell: D along a demonstration, mean over its steps (all, or the last 10), with "
+             "its own goal or with an evaluation episode's goal this far from it in place (mean "
+             "+- std over runs of each run's mean over its demos and the 100 goals); fall: own "
+             "goal minus the farthest shift.", "",
+             "| group | steps | runs | " + " | ".join(names) + " | fall |",
+             "|---|---|---|" + "---|" * len(names) + "---|"]
+    for column, steps in PROBE_MEASURES:
+        for label, cells in groups:
+            ms, ss = nan_mean_std(cells[column])
+            fall = nan_mean_std((cells[column][:, 0] - cells[column][:, -1])[:, None])
+            stats = ["-" if np.isnan(m) else "%.2f +- %.2f" % (m, s)
+                     for m, s in list(zip(ms, ss)) + [(fall[0][0], fall[1][0])]]
+            lines.append(f"| {label} | {steps} | {len(cells[column])} | " + " | ".join(stats) + " |")
     return lines + [""]
 
 

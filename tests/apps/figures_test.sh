@@ -51,9 +51,10 @@ run() {  # dir, method, num_demos, cf_sigma, final success, eval success
     for t in 0 1 2; do echo "0,1,$t,0.2,0.01,0,0,0,-1"; echo "1,0,$t,$5,0.3,0,0,0,-1"; done
   } | gzip -n > "$d/eval_rewards.csv.gz"
   # the goal probe: D 0.9 along the demo with its own goal, 0.8 with a goal 0.02 from it, the
-  # final success with one 0.15 away, 0.1 with one 0.4 away
-  { echo "demo,goal_episode,goal_shift,d_mean"
-    echo "0,-1,0,0.9"; echo "0,0,0.02,0.8"; echo "0,1,0.15,$5"; echo "0,2,0.4,0.1"
+  # final success with one 0.15 away, 0.1 with one 0.4 away; over its last steps 0.95 with its
+  # own goal and 0.05 with the others
+  { echo "demo,goal_episode,goal_shift,d_mean,d_end"
+    echo "0,-1,0,0.9,0.95"; echo "0,0,0.02,0.8,0.05"; echo "0,1,0.15,$5,0.05"; echo "0,2,0.4,0.1,0.05"
   } | gzip -n > "$d/eval_goal_probe.csv.gz"
 }
 run goalgail/push-s0 goalgail 10 0.05 0.4 0.40; run goalgail/push-s1 goalgail 10 0.05 0.6 0.50
@@ -94,9 +95,10 @@ grep -q "| cf-goalgail | 2 | 0.20 (2, -1.00) | - | - | 0.90 (2, -1.00) | 2 of 2 
 # the goal probe: per bin the mean over the two runs (0.1-0.2: final success 0.4 and 0.6), "-"
 # where no goal fell; the fall from the own goal to > 0.3 is 0.8 in both
 grep -q "^### FetchPush, 10 demos: D on the demonstrations under other goals" "$summary"
-grep -q "| goalgail | 2 | 0.90 +- 0.00 | 0.80 +- 0.00 | - | 0.50 +- 0.10 | - | 0.10 +- 0.00 | 0.80 +- 0.00 |" "$summary"
-grep -q "^goalgail,0.1-0.2,0.5,0.1,2" "$work/results/figures/goal_probe_push.csv"
-if grep -q "^goalgail,0.05-0.1," "$work/results/figures/goal_probe_push.csv"; then
+grep -q "| goalgail | all steps | 2 | 0.90 +- 0.00 | 0.80 +- 0.00 | - | 0.50 +- 0.10 | - | 0.10 +- 0.00 | 0.80 +- 0.00 |" "$summary"
+grep -q "| cf-goalgail | last 10 steps | 2 | 0.95 +- 0.00 | 0.05 +- 0.00 | - | 0.05 +- 0.00 | - | 0.05 +- 0.00 | 0.90 +- 0.00 |" "$summary"
+grep -q "^goalgail,all steps,0.1-0.2,0.5,0.1,2" "$work/results/figures/goal_probe_push.csv"
+if grep -q "^goalgail,all steps,0.05-0.1," "$work/results/figures/goal_probe_push.csv"; then
   echo "figures: a goal-probe bin without goals has a row" >&2; exit 1
 fi
 [ -s "$work/results/figures/goal_probe_push.png" ]

@@ -133,21 +133,27 @@ TEST_P(ResumeTest, StopAndResumeGivesTheSameRun) {
     std::istringstream csv(ReadFile(straight / "eval_goal_probe.csv"));
     std::string line;
     std::getline(csv, line);
-    EXPECT_EQ(line, "demo,goal_episode,goal_shift,d_mean");
+    EXPECT_EQ(line, "demo,goal_episode,goal_shift,d_mean,d_end");
     int rows = 0;
     double own_sum = 0, other_sum = 0;
     while (std::getline(csv, line)) {
       int demo = 0, goal_episode = 0;
-      double shift = 0, d = 0;
-      ASSERT_EQ(std::sscanf(line.c_str(), "%d,%d,%lf,%lf", &demo, &goal_episode, &shift, &d), 4);
+      double shift = 0, d = 0, d_end = 0;
+      ASSERT_EQ(std::sscanf(line.c_str(), "%d,%d,%lf,%lf,%lf", &demo, &goal_episode, &shift, &d,
+                            &d_end), 5);
       ASSERT_EQ(demo, rows / 4);
       ASSERT_EQ(goal_episode, rows % 4 - 1);
-      EXPECT_GT(d, 0.0);
-      EXPECT_LT(d, 1.0);
+      for (double p : {d, d_end}) {
+        EXPECT_GT(p, 0.0);
+        EXPECT_LT(p, 1.0);
+      }
       if (goal_episode < 0) {
         EXPECT_EQ(shift, 0.0);
         const std::vector<float> along = trainer->EpisodeRewards(demos[demo]);
         EXPECT_NEAR(d, MeanStd(along).first, 1e-5) << line;
+        const std::vector<float> end(along.end() - kProbeEndSteps, along.end());
+        EXPECT_NEAR(d_end, MeanStd(end).first, 1e-5) << line;
+        EXPECT_NE(d_end, d) << line;
         own_sum += d;
       } else {
         const int gd = demos[demo].goal_dim;

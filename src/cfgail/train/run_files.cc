@@ -89,9 +89,10 @@ data::Episode WithDesiredGoal(const data::Episode& episode, const double* goal) 
 
 void WriteGoalProbe(const std::filesystem::path& path, const std::vector<GoalProbeRow>& rows) {
   std::ostringstream out;
-  out << std::setprecision(6) << "demo,goal_episode,goal_shift,d_mean\n";
+  out << std::setprecision(6) << "demo,goal_episode,goal_shift,d_mean,d_end\n";
   for (const GoalProbeRow& r : rows) {
-    out << r.demo << "," << r.goal_episode << "," << r.goal_shift << "," << r.d_mean << "\n";
+    out << r.demo << "," << r.goal_episode << "," << r.goal_shift << "," << r.d_mean << ","
+        << r.d_end << "\n";
   }
   WriteFileAtomic(path, out.str());
 }

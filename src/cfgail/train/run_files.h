@@ -41,12 +41,14 @@ struct GoalProbeRow {
   int goal_episode = -1;    // the evaluation episode whose goal is g'; -1: the demo's own goal
   double goal_shift = 0.0;  // |g' - g|
   double d_mean = 0.0;      // mean over the demo's steps of D(s_t, g', a_t)
+  double d_end = 0.0;       // the same over its last kProbeEndSteps steps (object at g)
 };
+constexpr int kProbeEndSteps = 10;
 
 // A copy of `episode` whose desired goal is `goal` [goal_dim] at every observation.
 data::Episode WithDesiredGoal(const data::Episode& episode, const double* goal);
 
-// eval_goal_probe.csv: demo, goal_episode, goal_shift, d_mean, one row per GoalProbeRow.
+// eval_goal_probe.csv: demo, goal_episode, goal_shift, d_mean, d_end, one row per GoalProbeRow.
 void WriteGoalProbe(const std::filesystem::path& path, const std::vector<GoalProbeRow>& rows);
 
 // mean and population std of values (NaN, NaN when empty)

@@ -394,22 +394,25 @@ const std::vector<data::Episode>& Trainer::Demos() const { return impl_->demos; 
 
 namespace {
 
-// The goal-sensitivity probe: mean D along each demo with its own goal, then with the goal of
-// each of `goal_sources` in its place. A D that rewards reaching the goal scores a demo lower
-// under a goal it does not reach.
+// The goal-sensitivity probe: mean D along each demo (all steps, and the last kProbeEndSteps)
+// with its own goal, then with the goal of each of `goal_sources` in its place. A D that rewards
+// reaching the goal scores a demo lower under a goal it does not reach.
 std::vector<GoalProbeRow> ProbeGoals(Trainer& trainer, const std::vector<data::Episode>& goal_sources) {
   std::vector<GoalProbeRow> rows;
   const std::vector<data::Episode>& demos = trainer.Demos();
-  auto mean_d = [&](const data::Episode& e) { return MeanStd(trainer.EpisodeRewards(e)).first; };
+  auto probe = [&](int demo, int goal_episode, double shift, const data::Episode& e) {
+    const std::vector<float> d = trainer.EpisodeRewards(e);
+    const std::vector<float> end(d.end() - std::min<long>(kProbeEndSteps, d.size()), d.end());
+    rows.push_back({demo, goal_episode, shift, MeanStd(d).first, MeanStd(end).first});
+  };
   for (size_t i = 0; i < demos.size(); ++i) {
     const data::Episode& demo = demos[i];
     const double* own = demo.desired_goals.data();
-    rows.push_back({static_cast<int>(i), -1, 0.0, mean_d(demo)});
+    probe(static_cast<int>(i), -1, 0.0, demo);
     for (size_t j = 0; j < goal_sources.size(); ++j) {
       const double* other = goal_sources[j].desired_goals.data();
-      rows.push_back({static_cast<int>(i), static_cast<int>(j),
-                      env::GoalDistance(other, own, demo.goal_dim),
-                      mean_d(WithDesiredGoal(demo, other))});
+      probe(static_cast<int>(i), static_cast<int>(j), env::GoalDistance(other, own, demo.goal_dim),
+            WithDesiredGoal(demo, other));
     }
   }
   return rows;
