@@ -377,8 +377,10 @@ def figure_ablation(task, by_demos, out):
 SHIFT_BINS = [0.05, 0.1, 0.2, 0.3]
 
 
-# the goal probe's columns: D along the whole demo, and over its last steps (the object at g)
-PROBE_MEASURES = [("d_mean", "all steps"), ("d_end", "last 10 steps")]
+# the goal probe's columns: D along the whole demo, and over its last steps (the object at g),
+# with their names in the table and in the figure
+PROBE_MEASURES = [("d_mean", "all steps", "all the demo's steps"),
+                  ("d_end", "last 10 steps", "the demo's last 10 steps")]
 
 
 def goal_probe(run):
@@ -413,7 +415,7 @@ def probe_groups(by_demos):
         probes = [goal_probe(r) for r in runs] if label in IMITATION else [None]
         if all(p is not None for p in probes):
             groups.append((label, {c: np.array([probe_bins(p, c) for p in probes])
-                                   for c, _ in PROBE_MEASURES}))
+                                   for c, _, _ in PROBE_MEASURES}))
     return groups
 
 
@@ -442,7 +444,7 @@ def figure_goal_probe(task, by_demos, out):
     names = probe_bin_names()
     fig, axes = plt.subplots(1, len(PROBE_MEASURES), figsize=(11, 4), sharey=True)
     rows = []
-    for ax, (column, steps) in zip(axes, PROBE_MEASURES):
+    for ax, (column, steps, phrase) in zip(axes, PROBE_MEASURES):
         for label, cells in groups:
             ms, ss = nan_mean_std(cells[column])
             runs = len(cells[column])
@@ -453,7 +455,7 @@ def figure_goal_probe(task, by_demos, out):
                      for n, m, s in zip(names, ms, ss) if not np.isnan(m)]
         ax.set_xticks(np.arange(len(names)), names)
         ax.set_xlabel("goal given to the demonstration: its own, or one this far from it")
-        ax.set_title(f"D(s_t, g', a_t), mean over the demo's {steps}")
+        ax.set_title(f"D(s_t, g', a_t), mean over {phrase}")
         ax.grid(alpha=0.3)
     axes[0].legend()
     fig.suptitle(f"{task}, 10 demos: D on the demonstrations under other goals")
@@ -475,7 +477,7 @@ def goal_probe_lines(task, by_demos):
              "goal minus the farthest shift.", "",
              "| group | steps | runs | " + " | ".join(names) + " | fall |",
              "|---|---|---|" + "---|" * len(names) + "---|"]
-    for column, steps in PROBE_MEASURES:
+    for column, steps, _ in PROBE_MEASURES:
         for label, cells in groups:
             ms, ss = nan_mean_std(cells[column])
             fall = nan_mean_std((cells[column][:, 0] - cells[column][:, -1])[:, None])
