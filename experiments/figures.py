@@ -407,11 +407,11 @@ def probe_bins(rows, column):
     return cells
 
 
-def probe_groups(by_demos):
-    """[(label, {column: array [runs, bins]})] of the 10-demo imitation groups whose runs all have
-    a goal probe, for each of PROBE_MEASURES."""
+def probe_groups(by_demos, count):
+    """[(label, {column: array [runs, bins]})] of the imitation groups at `count` demos whose runs
+    all have a goal probe, for each of PROBE_MEASURES."""
     groups = []
-    for label, runs in curve_groups(by_demos, 10):
+    for label, runs in curve_groups(by_demos, count):
         probes = [goal_probe(r) for r in runs] if label in IMITATION else [None]
         if all(p is not None for p in probes):
             groups.append((label, {c: np.array([probe_bins(p, c) for p in probes])
@@ -438,7 +438,7 @@ def figure_goal_probe(task, by_demos, out):
     """D along the demonstrations (all steps; the last ones) with their own goal and with the
     evaluation episodes' goals in its place, against how far that goal is from their own (mean,
     std over runs, 10 demos)."""
-    groups = probe_groups(by_demos)
+    groups = probe_groups(by_demos, 10)
     if not groups:
         return False
     names = probe_bin_names()
@@ -464,13 +464,21 @@ def figure_goal_probe(task, by_demos, out):
 
 
 def goal_probe_lines(task, by_demos):
-    """Markdown lines: the goal probe's mean D per goal shift (mean +- std over runs) per 10-demo
-    imitation group and measure, and how much D falls from the own goal to the farthest shifts."""
-    groups = probe_groups(by_demos)
+    """Markdown lines: per demo count, the goal probe's mean D per goal shift (mean +- std over
+    runs) per imitation group and measure, and how much D falls from the own goal to the
+    farthest shifts."""
+    lines = []
+    for count in sorted(c for c in by_demos if c > 0):
+        lines += probe_table(task, count, probe_groups(by_demos, count))
+    return lines
+
+
+def probe_table(task, count, groups):
+    """Markdown lines of goal_probe_lines for one demo count; empty without groups."""
     if not groups:
         return []
     names = probe_bin_names()
-    lines = [f"### {task}, 10 demos: D on the demonstrations under other goals", "",
+    lines = [f"### {task}, {count} demos: D on the demonstrations under other goals", "",
              "Each cell: D along a demonstration, mean over its steps (all, or the last 10), with "
              "its own goal or with an evaluation episode's goal this far from it in place (mean "
              "+- std over runs of each run's mean over its demos and the 100 goals); fall: own "

@@ -98,6 +98,9 @@ grep -q "^### FetchPush, 10 demos: D on the demonstrations under other goals" "$
 grep -q "| goalgail | all steps | 2 | 0.90 +- 0.00 | 0.80 +- 0.00 | - | 0.50 +- 0.10 | - | 0.10 +- 0.00 | 0.80 +- 0.00 |" "$summary"
 grep -q "| cf-goalgail | last 10 steps | 2 | 0.95 +- 0.00 | 0.05 +- 0.00 | - | 0.05 +- 0.00 | - | 0.05 +- 0.00 | 0.90 +- 0.00 |" "$summary"
 grep -q "^goalgail,all steps,0.1-0.2,0.5,0.1,2" "$work/results/figures/goal_probe_push.csv"
+# and one table per demo count: the 5-demo runs' (final success 0.3 at the 0.15 shift)
+grep -q "^### FetchPush, 5 demos: D on the demonstrations under other goals" "$summary"
+grep -q "| goalgail | all steps | 1 | 0.90 +- 0.00 | 0.80 +- 0.00 | - | 0.30 +- 0.00 | - | 0.10 +- 0.00 | 0.80 +- 0.00 |" "$summary"
 if grep -q "^goalgail,all steps,0.05-0.1," "$work/results/figures/goal_probe_push.csv"; then
   echo "figures: a goal-probe bin without goals has a row" >&2; exit 1
 fi
