@@ -6,9 +6,9 @@
 Every folder under RESULTS_DIR (default results/) with a config.json and a progress.csv is a run.
 Runs are grouped by their resolved config: task, number of demos, and a label made of the method
 and the variant keys (VARIANT_KEYS: sigma and source of the counterfactuals, policy input,
-reward, episodes and updates per cycle, batch size, bf16 matmuls) that differ from their
-defaults. It writes, per task, into FIGURES_DIR (default RESULTS_DIR/figures), each PNG with a
-CSV of what it plots:
+reward, episodes and updates per cycle, batch size, bf16 matmuls, D's relabelling share) that
+differ from their defaults. It writes, per task, into FIGURES_DIR (default RESULTS_DIR/figures),
+each PNG with a CSV of what it plots:
   fig4_<task>.png      test success against env steps, the 10-demo groups (paper Fig. 4)
   fig5_<task>.png      distributions of D on expert, policy and counterfactual data (Fig. 5)
   fig6_<task>.png      D per timestep along an expert, a successful and a failed episode (Fig. 6),
@@ -16,7 +16,8 @@ CSV of what it plots:
                        evaluation episodes when all have eval_rewards from `cfgail eval --rewards`)
   fig7_<task>.png      final success against the number of demos, when several counts ran (Fig. 7)
   cf_quality_<task>.png  |a' - expert(s, g')| of counterfactual actions, with and without abduction
-  ablation_<task>.png  cf-goalgail variants (sigma, source) beside the defaults, when they ran
+  ablation_<task>.png  imitation variants (sigma, source, D's relabelling) beside the defaults,
+                       when they ran
   goal_probe_<task>.png  D along the demonstrations with their own goal and with other goals,
                        against how far those are (the runs' eval_goal_probe from `cfgail eval
                        --rewards`)
@@ -54,6 +55,7 @@ VARIANT_KEYS = {
     "updates_per_cycle": ("updates_per_cycle", 40, IMITATION + ["her"]),
     "batch_size": ("batch_size", 256, IMITATION + ["her"]),
     "ddpg.bf16_matmul": ("bf16", False, IMITATION + ["her"]),
+    "discriminator.relabel_p": ("d_relabel", 0.8, IMITATION),
 }
 METHOD_ORDER = ["goalgail", "cf-goalgail", "her"]
 
@@ -360,15 +362,15 @@ def figure_cf_quality(task, by_demos, out):
 
 
 def figure_ablation(task, by_demos, out):
-    """cf-goalgail variants beside the defaults (and goalgail), 10 demos."""
+    """Variants of the imitation methods beside their defaults, 10 demos."""
     labels = by_demos.get(10, {})
-    variants = [l for l in labels if l.startswith("cf-goalgail ")]
+    variants = [l for l in labels if " " in l and l.split(" ")[0] in IMITATION]
     if not variants:
         return False
     groups = [(l, labels[l]) for l in ordered(labels) if l in variants or l in IMITATION]
     fig, ax = plt.subplots(figsize=(6, 4))
     rows = plot_groups(ax, groups, "test/success_rate")
-    ax.set_title(f"{task}: cf-goalgail ablations")
+    ax.set_title(f"{task}: ablations, 10 demos")
     save_figure(fig, out, ["group", "env_steps", "mean", "std"], rows)
     return True
 

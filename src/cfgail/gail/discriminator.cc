@@ -28,6 +28,9 @@ void DiscriminatorConfig::Validate() const {
   }
   if (!(grad_penalty >= 0.0)) fail("grad_penalty must be >= 0, got " + Json(grad_penalty).dump());
   if (!(reward_clip > 0.0)) fail("reward_clip must be > 0, got " + Json(reward_clip).dump());
+  if (!(relabel_p >= 0.0 && relabel_p <= 1.0)) {
+    fail("relabel_p must be in [0, 1], got " + Json(relabel_p).dump());
+  }
 }
 
 Json DiscriminatorConfig::ToJson() const {
@@ -36,7 +39,8 @@ Json DiscriminatorConfig::ToJson() const {
               {"batch_size", batch_size},
               {"updates_per_cycle", updates_per_cycle},
               {"grad_penalty", grad_penalty},
-              {"reward_clip", reward_clip}};
+              {"reward_clip", reward_clip},
+              {"relabel_p", relabel_p}};
 }
 
 DiscriminatorConfig DiscriminatorConfig::FromJson(const Json& j) {
@@ -49,6 +53,7 @@ DiscriminatorConfig DiscriminatorConfig::FromJson(const Json& j) {
   c.updates_per_cycle = JsonGet<int>(m, "updates_per_cycle", kWhere);
   c.grad_penalty = JsonGet<double>(m, "grad_penalty", kWhere);
   c.reward_clip = JsonGet<double>(m, "reward_clip", kWhere);
+  c.relabel_p = JsonGet<double>(m, "relabel_p", kWhere);
   c.Validate();
   return c;
 }

@@ -29,6 +29,7 @@ struct DiscriminatorConfig {
   int updates_per_cycle = 40;
   double grad_penalty = 0.0;   // lambda of the gradient penalty on expert/policy interpolates (0 = off)
   double reward_clip = 10.0;   // |r| clip of the log transforms
+  double relabel_p = 0.8;      // HER 'future' share of the expert and policy tuples D trains on
 
   void Validate() const;
   Json ToJson() const;

@@ -258,12 +258,14 @@ Metrics Agent::TrainCycle(rl::ReplayBuffer& policy, rl::ReplayBuffer* expert, Rn
       mean.Add("scm/m_kl", m.m_kl);
     }
   }
-  // reward update: eq. 7, or eq. 8 with counterfactuals on the policy side
+  // reward update: eq. 7, or eq. 8 with counterfactuals on the policy side; both sides' goals
+  // relabelled with future achieved goals at D's own share
   if (a.disc) {
     const int bs = c.discriminator.batch_size;
+    const double relabel_p = c.discriminator.relabel_p;
     for (int k = 0; k < c.discriminator.updates_per_cycle; ++k) {
-      const Rows p = a.Normalise(policy.Sample(bs, c.future_p, a.env_reward));
-      const Rows e = a.Normalise(expert->Sample(bs, c.future_p, a.env_reward));
+      const Rows p = a.Normalise(policy.Sample(bs, relabel_p, a.env_reward));
+      const Rows e = a.Normalise(expert->Sample(bs, relabel_p, a.env_reward));
       torch::Tensor policy_side = Impl::DIn(p.s, p.g, p.a);
       if (a.scm) {
         const torch::Tensor cf = a.Counterfactuals(c.cf_source == "expert" ? e : p, rng);

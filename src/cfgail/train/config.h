@@ -50,7 +50,7 @@ struct TrainConfig {
   // exploration and relabelling
   double noise_eps = 0.2;          // Gaussian action noise std (of max action 1)
   double random_eps = 0.3;         // probability of a uniformly random action
-  double future_p = 0.8;           // HER 'future' share, replay_k = 4
+  double future_p = 0.8;           // HER 'future' share, replay_k = 4 (D's: discriminator.relabel_p)
 
   // demonstrations (goalgail, cf-goalgail)
   std::string demos;               // dataset folder; empty: record num_demos with the expert
