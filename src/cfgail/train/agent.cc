@@ -311,6 +311,7 @@ RewardSamples Agent::SampleRewards(rl::ReplayBuffer& policy, rl::ReplayBuffer& e
   Impl& a = *impl_;
   RewardSamples out;
   if (!a.disc) return out;
+  // relabelled at DDPG's share (future_p), not D's own: D as the reward the policy is trained on
   const Rows p = a.Normalise(policy.Sample(rows, a.config.future_p, a.env_reward));
   const Rows e = a.Normalise(expert.Sample(rows, a.config.future_p, a.env_reward));
   out.policy = ToVector(a.disc->Prob(Impl::DIn(p.s, p.g, p.a)));
