@@ -29,6 +29,7 @@ Running it twice gives the same files.
 import argparse
 import collections
 import csv
+import functools
 import gzip
 import json
 import os
@@ -205,24 +206,34 @@ def trajectory_file(run):
 EvalEpisode = collections.namedtuple("EvalEpisode", "success d distance gripper")
 
 
-def eval_episodes(run):
-    """The evaluation episodes in the run's eval_rewards.csv (`cfgail eval --rewards`; results/
-    keeps it gzipped) as EvalEpisode, or None when it has none."""
-    for name, opener in (("eval_rewards.csv.gz", gzip.open), ("eval_rewards.csv", open)):
+@functools.lru_cache(maxsize=None)
+def evaluation_csv(run, stem):
+    """The rows of the run's <stem>.csv written by `cfgail eval --rewards` (results/ keeps it
+    gzipped as <stem>.csv.gz), or None when it has neither; read once per run."""
+    for name, opener in ((stem + ".csv.gz", gzip.open), (stem + ".csv", open)):
         path = os.path.join(run, name)
         if os.path.exists(path):
             with opener(path, "rt", newline="") as f:
-                rows = collections.defaultdict(list)
-                for row in csv.DictReader(f):
-                    rows[row["episode"]].append(row)
-            # the action's columns a0, a1, ...: the last one is the gripper's
-            header = next(iter(rows.values()))[0] if rows else {}
-            actions = [k for k in header if k[:1] == "a" and k[1:].isdigit()]
-            return [EvalEpisode(r[0]["success"] == "1", [float(x["d"]) for x in r],
-                                float(r[-1]["goal_distance"]),
-                                [float(x[actions[-1]]) for x in r] if actions else [])
-                    for r in rows.values()]
+                return list(csv.DictReader(f))
     return None
+
+
+def eval_episodes(run):
+    """The evaluation episodes in the run's eval_rewards as EvalEpisode, or None when it has
+    none."""
+    table = evaluation_csv(run, "eval_rewards")
+    if table is None:
+        return None
+    rows = collections.defaultdict(list)
+    for row in table:
+        rows[row["episode"]].append(row)
+    # the action's columns a0, a1, ...: the last one is the gripper's
+    header = next(iter(rows.values()))[0] if rows else {}
+    actions = [k for k in header if k[:1] == "a" and k[1:].isdigit()]
+    return [EvalEpisode(r[0]["success"] == "1", [float(x["d"]) for x in r],
+                        float(r[-1]["goal_distance"]),
+                        [float(x[actions[-1]]) for x in r] if actions else [])
+            for r in rows.values()]
 
 
 def by_outcome(episodes):
@@ -385,18 +396,6 @@ PROBE_MEASURES = [("d_mean", "all steps", "all the demo's steps"),
                   ("d_end", "last 10 steps", "the demo's last 10 steps")]
 
 
-def goal_probe(run):
-    """The rows of the run's eval_goal_probe.csv (`cfgail eval --rewards`; results/ keeps it
-    gzipped): D along each demo with its own goal (goal_episode -1) and with each evaluation
-    episode's goal in its place; None when it has none."""
-    for name, opener in (("eval_goal_probe.csv.gz", gzip.open), ("eval_goal_probe.csv", open)):
-        path = os.path.join(run, name)
-        if os.path.exists(path):
-            with opener(path, "rt", newline="") as f:
-                return list(csv.DictReader(f))
-    return None
-
-
 def probe_bins(rows, column):
     """Mean `column` of one run's probe rows: with the own goals, then per SHIFT_BINS bin of the
     goal shift (NaN for an empty bin)."""
@@ -414,7 +413,10 @@ def probe_groups(by_demos, count):
     all have a goal probe, for each of PROBE_MEASURES."""
     groups = []
     for label, runs in curve_groups(by_demos, count):
-        probes = [goal_probe(r) for r in runs] if label in IMITATION else [None]
+        # eval_goal_probe: D along each demo with its own goal (goal_episode -1) and with each
+        # evaluation episode's goal in its place
+        probes = [evaluation_csv(r, "eval_goal_probe") for r in runs] if label in IMITATION \
+            else [None]
         if all(p is not None for p in probes):
             groups.append((label, {c: np.array([probe_bins(p, c) for p in probes])
                                    for c, _, _ in PROBE_MEASURES}))
@@ -425,6 +427,13 @@ def probe_bin_names():
     edges = [0.0] + SHIFT_BINS
     return ["own goal"] + [f"{a:g}-{b:g}" for a, b in zip(edges[:-1], edges[1:])] + \
         [f"> {edges[-1]:g}"]
+
+
+def mean_std_cell(values):
+    """'mean +- std' of values over runs, '-' when none has a value."""
+    values = np.asarray(values)
+    return "-" if np.isnan(values).all() else "%.2f +- %.2f" % (np.nanmean(values),
+                                                                 np.nanstd(values))
 
 
 def nan_mean_std(cells):
@@ -489,10 +498,8 @@ def probe_table(task, count, groups):
              "|---|---|---|" + "---|" * len(names) + "---|"]
     for column, steps, _ in PROBE_MEASURES:
         for label, cells in groups:
-            ms, ss = nan_mean_std(cells[column])
-            fall = nan_mean_std((cells[column][:, 0] - cells[column][:, -1])[:, None])
-            stats = ["-" if np.isnan(m) else "%.2f +- %.2f" % (m, s)
-                     for m, s in list(zip(ms, ss)) + [(fall[0][0], fall[1][0])]]
+            fall = cells[column][:, 0] - cells[column][:, -1]
+            stats = [mean_std_cell(c) for c in cells[column].T] + [mean_std_cell(fall)]
             lines.append(f"| {label} | {steps} | {len(cells[column])} | " + " | ".join(stats) + " |")
     return lines + [""]
 
