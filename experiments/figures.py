@@ -390,6 +390,17 @@ def figure_ablation(task, by_demos, out):
 SHIFT_BINS = [0.05, 0.1, 0.2, 0.3]
 
 
+def bins(cuts):
+    """[(low, high)] of the bins that `cuts` (ascending) make of [0, inf)."""
+    edges = [0.0] + cuts + [np.inf]
+    return list(zip(edges[:-1], edges[1:]))
+
+
+def bin_names(cuts):
+    """'0-0.05', ..., '> 0.3': the names of bins(cuts)."""
+    return [f"{a:g}-{b:g}" if b < np.inf else f"> {a:g}" for a, b in bins(cuts)]
+
+
 # the goal probe's columns: D along the whole demo, and over its last steps (the object at g),
 # with their names in the table and in the figure
 PROBE_MEASURES = [("d_mean", "all steps", "all the demo's steps"),
@@ -399,10 +410,9 @@ PROBE_MEASURES = [("d_mean", "all steps", "all the demo's steps"),
 def probe_bins(rows, column):
     """Mean `column` of one run's probe rows: with the own goals, then per SHIFT_BINS bin of the
     goal shift (NaN for an empty bin)."""
-    edges = [0.0] + SHIFT_BINS + [np.inf]
     cells = [np.mean([float(r[column]) for r in rows if r["goal_episode"] == "-1"])]
     shifted = [(float(r["goal_shift"]), float(r[column])) for r in rows if r["goal_episode"] != "-1"]
-    for low, high in zip(edges[:-1], edges[1:]):
+    for low, high in bins(SHIFT_BINS):
         ds = [d for shift, d in shifted if low <= shift < high]
         cells.append(np.mean(ds) if ds else np.nan)
     return cells
@@ -424,9 +434,7 @@ def probe_groups(by_demos, count):
 
 
 def probe_bin_names():
-    edges = [0.0] + SHIFT_BINS
-    return ["own goal"] + [f"{a:g}-{b:g}" for a, b in zip(edges[:-1], edges[1:])] + \
-        [f"> {edges[-1]:g}"]
+    return ["own goal"] + bin_names(SHIFT_BINS)
 
 
 def mean_std_cell(values):
@@ -534,17 +542,15 @@ def end_reward_lines(task, by_demos, last=10):
     gripper command averaged over the last `last` steps of the evaluation episodes of all runs,
     for successful episodes and for failed ones by how far from the goal they end, and in how many
     runs the failed episodes end with the higher D. Empty when no group has them."""
-    edges = [0.0] + DISTANCE_BINS + [np.inf]
-    names = [f"successful (< {edges[1]:g} from the goal)"] + \
-        [f"failed, {a:g}-{b:g}" for a, b in zip(edges[1:-2], edges[2:-1])] + \
-        [f"failed, > {edges[-2]:g}"]
+    names = [f"successful (< {DISTANCE_BINS[0]:g} from the goal)"] + \
+        [f"failed, {n}" for n in bin_names(DISTANCE_BINS)[1:]]
     table = []
     for label, runs in curve_groups(by_demos, 10):
         evaluated = [eval_episodes(r) for r in runs] if label in IMITATION else [None]
         if any(e is None for e in evaluated):
             continue
         cells = []
-        for low, high in zip(edges[:-1], edges[1:]):
+        for low, high in bins(DISTANCE_BINS):
             ends = [(np.mean(e.d[-last:]), np.mean(e.gripper[-last:]) if e.gripper else np.nan)
                     for episodes in evaluated for e in episodes if low <= e.distance < high]
             cells.append("-" if not ends else "%.2f (%d, %+.2f)" % (
