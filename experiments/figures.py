@@ -21,6 +21,8 @@ each PNG with a CSV of what it plots:
   goal_probe_<task>.png  D along the demonstrations with their own goal and with other goals,
                        against how far those are (the runs' eval_goal_probe from `cfgail eval
                        --rewards`)
+  goal_probe_demos_<task>.png  the goal probe's fall (own goal minus the farthest goals)
+                       against the number of demos, when several counts have a probe
 and SUMMARY.md (default RESULTS_DIR/SUMMARY.md) with one table per task and demo count, and one of
 D at the end of the evaluation episodes, successful and failed by how far from the goal they end,
 where the runs have eval_rewards, and one of the goal probe, where they have it.
@@ -482,6 +484,45 @@ def figure_goal_probe(task, by_demos, out):
     return True
 
 
+def figure_goal_probe_demos(task, by_demos, out):
+    """How much D falls from the demonstrations' own goal to goals more than the last SHIFT_BINS
+    cut away (the goal probe's fall, all steps and the last ones), against the number of demos
+    (mean, std over runs), when several counts have a probe."""
+    counts = sorted(c for c in by_demos if c > 0)
+    probed = {c: dict(probe_groups(by_demos, c)) for c in counts}
+    counts = [c for c in counts if probed[c]]
+    if len(counts) < 2:
+        return False
+    labels = ordered({l for c in counts for l in probed[c]})
+    fig, axes = plt.subplots(1, len(PROBE_MEASURES), figsize=(11, 4), sharey=True)
+    rows = []
+    for ax, (column, steps, phrase) in zip(axes, PROBE_MEASURES):
+        for label in labels:
+            points = []
+            for c in counts:
+                # runs none of whose goals fell in the farthest bin have no fall
+                cells = probed[c].get(label, {}).get(column)
+                falls = [] if cells is None else cells[:, 0] - cells[:, -1]
+                falls = [f for f in falls if not np.isnan(f)]
+                if falls:
+                    m, s = mean_std(falls)
+                    points.append((c, m, s, len(falls)))
+            xs, ms, ss, _ = (np.array(v) for v in zip(*points))
+            ax.errorbar(xs, ms, yerr=ss, marker="o", capsize=3, label=label)
+            rows += [(label, steps, int(c), round(m, 6), round(s, 6), int(n))
+                     for c, m, s, n in points]
+        ax.set_xscale("log")
+        ax.set_xticks(counts, [str(c) for c in counts])
+        ax.set_xlabel("expert demonstrations")
+        ax.set_title(f"fall of D over {phrase}", fontsize=10)
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel(f"D with its own goal minus D with goals {bin_names(SHIFT_BINS)[-1]} away")
+    axes[0].legend()
+    fig.suptitle(f"{task}: how much D depends on the goal, against the number of demos")
+    save_figure(fig, out, ["group", "steps", "num_demos", "mean", "std", "runs"], rows)
+    return True
+
+
 def goal_probe_lines(task, by_demos):
     """Markdown lines: per demo count, the goal probe's mean D per goal shift (mean +- std over
     runs) per imitation group and measure, and how much D falls from the own goal to the
@@ -515,7 +556,7 @@ def probe_table(task, count, groups):
 # the figures of a task: file stem and the function drawing it (False: no data for it)
 FIGURES = [("fig4", figure_4), ("fig5", figure_5), ("fig6", figure_6), ("fig7", figure_7),
            ("cf_quality", figure_cf_quality), ("ablation", figure_ablation),
-           ("goal_probe", figure_goal_probe)]
+           ("goal_probe", figure_goal_probe), ("goal_probe_demos", figure_goal_probe_demos)]
 
 
 def summary_tables(task, by_demos):

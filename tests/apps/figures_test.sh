@@ -105,6 +105,11 @@ if grep -q "^goalgail,all steps,0.05-0.1," "$work/results/figures/goal_probe_pus
   echo "figures: a goal-probe bin without goals has a row" >&2; exit 1
 fi
 [ -s "$work/results/figures/goal_probe_push.png" ]
+# the fall against the number of demos: 0.8 over all steps, 0.9 over the last, at 5 and 10 demos
+probe_demos="$work/results/figures/goal_probe_demos_push.csv"
+grep -q "^goalgail,all steps,5,0.8,0.0,1" "$probe_demos"
+grep -q "^cf-goalgail,last 10 steps,10,0.9,0.0,2" "$probe_demos"
+[ -s "$work/results/figures/goal_probe_demos_push.png" ]
 # a second run writes the same bytes
 cp -r "$work/results/figures" "$work/first" && cp "$summary" "$work/first.md"
 "$python" "$src/experiments/figures.py" "$work/results"
