@@ -187,20 +187,23 @@ def main():
         record_demos(cfg, args)
     jobs, _ = queue(configs, args)
     # each run's end as "[k/n] finished <run dir> after <minutes> min", with the time the rest
-    # would take at the mean duration of the runs ended so far
-    minutes = []
+    # would take at the mean minutes per epoch of the epochs trained so far (a resumed run trains
+    # only its missing epochs)
+    minutes, trained, ended = [], [], set()
 
     def train(job):
-        start = time.monotonic()
+        start, before = time.monotonic(), epochs_done(job[1])
         code = run(job[0], job[1] + ".log", args.dry_run)
         if not args.dry_run:
             status = "finished" if code == 0 else f"failed (exit {code})"
             with _say_lock:
                 minutes.append((time.monotonic() - start) / 60)
-                left = len(jobs) - len(minutes)
-                eta = sum(minutes) / len(minutes) * left / min(args.jobs, max(left, 1)) / 60
+                trained.append(max(epochs_done(job[1]) - before, 1))
+                ended.add(job[1])
+                rest = [max(e - epochs_done(d), 0) for _, d, e in jobs if d not in ended]
+                eta = sum(minutes) / sum(trained) * sum(rest) / min(args.jobs, max(len(rest), 1)) / 60
             say(f"[{len(minutes)}/{len(jobs)}] {status} {job[1]} after "
-                f"{minutes[-1]:.0f} min; {left} to go, about {eta:.1f} h")
+                f"{minutes[-1]:.0f} min; {len(rest)} to go, about {eta:.1f} h")
         return code
 
     with ThreadPoolExecutor(max_workers=args.jobs) as pool:
