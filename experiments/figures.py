@@ -25,7 +25,9 @@ each PNG with a CSV of what it plots:
                        against the number of demos, when several counts have a probe
 and SUMMARY.md (default RESULTS_DIR/SUMMARY.md) with one table per task and demo count, and one of
 D at the end of the evaluation episodes, successful and failed by how far from the goal they end,
-where the runs have eval_rewards, and one of the goal probe, where they have it.
+where the runs have eval_rewards, and one of the goal probe, where they have it; and per task one
+of the goal probe of D refitted on finished runs' buffers (folders with a refit.json from
+`cfgail refit-d`, e.g. results/refit-d/).
 Running it twice gives the same files.
 """
 import argparse
@@ -547,10 +549,54 @@ def probe_table(task, count, groups):
              "|---|---|---|" + "---|" * len(names) + "---|"]
     for column, steps, _ in PROBE_MEASURES:
         for label, cells in groups:
-            fall = cells[column][:, 0] - cells[column][:, -1]
-            stats = [mean_std_cell(c) for c in cells[column].T] + [mean_std_cell(fall)]
-            lines.append(f"| {label} | {steps} | {len(cells[column])} | " + " | ".join(stats) + " |")
+            lines.append(f"| {label} | {steps} | {len(cells[column])} | " +
+                         " | ".join(probe_cells(cells[column])) + " |")
     return lines + [""]
+
+
+def probe_cells(cells):
+    """Table cells of probe_bins rows [runs, bins]: each bin's mean +- std over runs, then the fall
+    from the own goal to the farthest shift."""
+    return [mean_std_cell(c) for c in cells.T] + [mean_std_cell(cells[:, 0] - cells[:, -1])]
+
+
+def find_refits(root):
+    """Folders under root with a refit.json (`cfgail refit-d`), sorted."""
+    return sorted(folder for folder, _, files in os.walk(root) if "refit.json" in files)
+
+
+def refit_lines(refits):
+    """Markdown lines: per task, the goal probe of D refitted alone on finished runs' frozen
+    buffers (`cfgail refit-d`), per method, D relabelling share and refit cycles (mean +- std over
+    runs). Empty without refits."""
+    groups = collections.defaultdict(list)
+    for folder in refits:
+        with open(os.path.join(folder, "refit.json")) as f:
+            r = json.load(f)
+        key = (r["env"], r["method"], r["discriminator"]["relabel_p"], r["cycles"])
+        groups[key].append((folder, r["last_cycle"]["gail/accuracy"]))
+    names = probe_bin_names()
+    lines = []
+    for task in sorted({k[0] for k in groups}):
+        keys = sorted((k for k in groups if k[0] == task),
+                      key=lambda k: (METHOD_ORDER.index(k[1]), -k[2], k[3]))
+        lines += [f"### {task}: D refitted alone on the frozen buffers of finished runs", "",
+                  "A fresh D trained for the given cycles on each run's final policy and expert "
+                  "buffers (policy, SCM and normalisers frozen) with D's relabelling share as "
+                  "given, then probed as above; accuracy: D's on its last cycle's batches.", "",
+                  "| method | D relabel_p | cycles | steps | runs | accuracy | " +
+                  " | ".join(names) + " | fall |",
+                  "|---|---|---|---|---|---|" + "---|" * len(names) + "---|"]
+        for column, steps, _ in PROBE_MEASURES:
+            for key in keys:
+                folders = [f for f, _ in groups[key]]
+                cells = np.array([probe_bins(evaluation_csv(f, "eval_goal_probe"), column)
+                                  for f in folders])
+                accuracy = mean_std_cell([a for _, a in groups[key]])
+                lines.append(f"| {key[1]} | {key[2]:g} | {key[3]} | {steps} | {len(folders)} | "
+                             f"{accuracy} | " + " | ".join(probe_cells(cells)) + " |")
+        lines.append("")
+    return lines
 
 
 # the figures of a task: file stem and the function drawing it (False: no data for it)
@@ -637,6 +683,7 @@ def main():
             name = f"{stem}_{slug}.png"
             if draw(task, by_demos, os.path.join(out_dir, name)):
                 made.append(name)
+    summary += refit_lines(find_refits(args.results))
     where = os.path.dirname(os.path.abspath(summary_path))
     summary += ["## Figures", ""] + [
         f"- [{m}]({os.path.relpath(os.path.join(os.path.abspath(out_dir), m), where)})" for m in made]

@@ -12,6 +12,7 @@ void AddInspectCommand(CLI::App& app);
 // `command_line` (the whole call, as a shell would take it) is what run.json records
 void AddTrainCommand(CLI::App& app, const std::string& command_line);
 void AddEvalCommand(CLI::App& app);
+void AddRefitCommand(CLI::App& app);
 void AddBenchCommand(CLI::App& app);
 
 }  // namespace cfgail::app

@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
   cfgail::app::AddInspectCommand(app);
   cfgail::app::AddTrainCommand(app, CommandLine(argc, argv));
   cfgail::app::AddEvalCommand(app);
+  cfgail::app::AddRefitCommand(app);
   cfgail::app::AddBenchCommand(app);
   try {
     app.parse(argc, argv);

@@ -1,4 +1,5 @@
-// `cfgail train` starts or resumes a run of any method; `cfgail eval` scores a run's checkpoint.
+// `cfgail train` starts or resumes a run of any method; `cfgail eval` scores a run's checkpoint;
+// `cfgail refit-d` trains a fresh D alone on a run's frozen buffers and probes it.
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -7,6 +8,7 @@
 #include "cfgail/core/error.h"
 #include "cfgail/core/json.h"
 #include "cfgail/train/config.h"
+#include "cfgail/train/run_analysis.h"
 #include "cfgail/train/trainer.h"
 #include "commands.h"
 
@@ -149,6 +151,40 @@ void AddEvalCommand(CLI::App& app) {
                     result["method"].get<std::string>().c_str());
       }
     }
+  });
+}
+
+void AddRefitCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "refit-d",
+      "Train a fresh D alone on a finished run's frozen policy and expert buffers (policy, SCM\n"
+      "and normalisers as trained), with D's config changed by --set, and write its goal probe");
+  auto dir = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  auto options = std::make_shared<train::RefitOptions>();
+  cmd->add_option("dir", *dir, "Run directory (goalgail or cf-goalgail), left unchanged")->required();
+  cmd->add_option("--out", *out, "Folder for refit.json and eval_goal_probe.csv")->required();
+  cmd->add_option("--cycles", options->cycles,
+                  "Cycles of D updates (discriminator.updates_per_cycle each, > 0)")
+      ->capture_default_str();
+  cmd->add_option("--set", options->overrides,
+                  "Change a D config key, repeatable: --set discriminator.relabel_p=0");
+  cmd->add_option("--episodes", options->episodes,
+                  "Evaluation episodes whose goals the probe uses (> 0)")
+      ->capture_default_str();
+  cmd->add_option("--episode-seed", options->episode_seed,
+                  "Their seed (eval's default: the same goals as eval_goal_probe.csv)")
+      ->capture_default_str();
+  cmd->add_option("--seed", options->seed, "Seed of D's initialisation, sampling and counterfactuals")
+      ->capture_default_str();
+  cmd->callback([=] {
+    const Json r = train::RefitRun(*dir, *out, *options);
+    std::printf("%s (%s on %s, epoch %d): D refitted for %d cycles, relabel_p %g\n"
+                "D on the demos: %.3f with their own goals, %.3f with the episodes' goals (%s)\n",
+                dir->c_str(), r["method"].get<std::string>().c_str(),
+                r["env"].get<std::string>().c_str(), r["epoch"].get<int>(), options->cycles,
+                r["discriminator"]["relabel_p"].get<double>(), r["d_demo_own_goal"].get<double>(),
+                r["d_demo_other_goals"].get<double>(), r["goal_probe"].get<std::string>().c_str());
   });
 }
 

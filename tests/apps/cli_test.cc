@@ -45,7 +45,7 @@ void ExpectFailure(const std::string& args, const std::string& mention) {
 TEST(CliTest, HelpListsEverySubcommand) {
   const Result r = RunCli("--help");
   EXPECT_EQ(r.exit_code, 0);
-  for (const char* sub : {"demos", "inspect", "train", "eval", "bench"}) {
+  for (const char* sub : {"demos", "inspect", "train", "eval", "refit-d", "bench"}) {
     EXPECT_NE(r.output.find(sub), std::string::npos) << sub;
     EXPECT_EQ(RunCli(std::string(sub) + " --help").exit_code, 0) << sub;
   }
@@ -127,6 +127,17 @@ TEST(CliTest, TrainResumeEval) {
   EXPECT_NE(r.output.find("with the episodes' goals (" + (run / "eval_goal_probe.csv").string()),
             std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(run / "eval_goal_probe.csv"));
+  // refit-d: a fresh D on the run's buffers, its probe in --out; bad keys and no --out are errors
+  const fs::path refit = Fresh("refit");
+  r = RunCli("refit-d " + run.string() + " --out " + refit.string() +
+             " --cycles 2 --episodes 2 --set discriminator.relabel_p=0");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("D refitted for 2 cycles, relabel_p 0"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(refit / "refit.json"));
+  EXPECT_TRUE(fs::exists(refit / "eval_goal_probe.csv"));
+  ExpectFailure("refit-d " + run.string() + " --out " + refit.string() + " --set cf_sigma=1",
+                "discriminator.<key> only");
+  ExpectFailure("refit-d " + run.string(), "--out");
   // run.json holds each call's whole command line
   std::ifstream run_json(run / "run.json");
   const Json calls = Json::parse(run_json);

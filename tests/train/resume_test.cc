@@ -12,42 +12,15 @@
 #include "cfgail/env/goal_env.h"
 #include "cfgail/train/build_commit.h"
 #include "cfgail/train/run_files.h"
+#include "cfgail/train/run_analysis.h"
 #include "cfgail/train/trainer.h"
+#include "tiny_run.h"
 
 namespace cfgail::train {
 namespace {
 namespace fs = std::filesystem;
 
-// a small but complete run: every part of the method runs, in seconds. `variant` is a method
-// name, or "<method>+<policy_input>" (cf-goalgail with the policy on the motivator alone)
-TrainConfig TinyConfig(const std::string& variant) {
-  TrainConfig c;
-  c.env = "FetchReach";
-  const size_t plus = variant.find('+');
-  c.method = variant.substr(0, plus);
-  if (plus != std::string::npos) c.policy_input = variant.substr(plus + 1);
-  c.seed = 7;
-  c.epochs = 3;
-  c.cycles = 2;
-  c.updates_per_cycle = 3;
-  c.batch_size = 32;
-  c.test_episodes = 2;
-  c.num_demos = 2;
-  c.reward_samples = 16;
-  c.buffer_episodes = 100;
-  c.discriminator.updates_per_cycle = 2;
-  c.discriminator.batch_size = 32;
-  c.scm.pretrain_iterations = 5;
-  c.scm.updates_per_cycle = 2;
-  c.scm.batch_size = 32;
-  return c;
-}
-
-fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("cfgail_resume_test_" + name);
-  fs::remove_all(dir);
-  return dir;
-}
+fs::path FreshDir(const std::string& name) { return train::FreshDir("resume_test", name); }
 
 // progress.csv without the wall-clock columns (wall_s, updates/s)
 std::string DeterministicProgress(const fs::path& run) {

@@ -59,6 +59,9 @@ class ReplayBuffer {
   const float* EpisodeGoals(int slot) const;     // [T, goal_dim]
   const float* EpisodeActions(int slot) const;   // [T, action_dim]
 
+  // Restarts the sampling RNG from `seed` (a refit of D on a checkpoint's frozen buffer).
+  void Reseed(uint64_t seed) { rng_ = Rng(seed); }
+
   // Binary checkpoint of contents, ring position and RNG; Load throws Error on a mismatch.
   void Save(const std::string& path) const;
   void Load(const std::string& path);

@@ -258,25 +258,8 @@ Metrics Agent::TrainCycle(rl::ReplayBuffer& policy, rl::ReplayBuffer* expert, Rn
       mean.Add("scm/m_kl", m.m_kl);
     }
   }
-  // reward update: eq. 7, or eq. 8 with counterfactuals on the policy side; both sides' goals
-  // relabelled with future achieved goals at D's own share
-  if (a.disc) {
-    const int bs = c.discriminator.batch_size;
-    const double relabel_p = c.discriminator.relabel_p;
-    for (int k = 0; k < c.discriminator.updates_per_cycle; ++k) {
-      const Rows p = a.Normalise(policy.Sample(bs, relabel_p, a.env_reward));
-      const Rows e = a.Normalise(expert->Sample(bs, relabel_p, a.env_reward));
-      torch::Tensor policy_side = Impl::DIn(p.s, p.g, p.a);
-      if (a.scm) {
-        const torch::Tensor cf = a.Counterfactuals(c.cf_source == "expert" ? e : p, rng);
-        policy_side = torch::cat({policy_side, cf}, 0);
-      }
-      const gail::DiscriminatorMetrics m = a.disc->Update(Impl::DIn(e.s, e.g, e.a), policy_side);
-      mean.Add("gail/loss", m.loss);
-      mean.Add("gail/accuracy", m.accuracy);
-      mean.Add("gail/grad_penalty", m.grad_penalty);
-    }
-  }
+  // reward update: eq. 7, or eq. 8 with counterfactuals on the policy side
+  if (a.disc) mean.Add(UpdateDiscriminator(policy, *expert, rng));
   // policy update: eq. 9 (critic) and eq. 10 (actor)
   for (int k = 0; k < c.updates_per_cycle; ++k) {
     rl::TransitionBatch b = policy.Sample(c.batch_size, c.future_p, a.env_reward);
@@ -304,6 +287,34 @@ Metrics Agent::TrainCycle(rl::ReplayBuffer& policy, rl::ReplayBuffer* expert, Rn
   }
   a.ddpg.UpdateTargets();
   return mean.Means();
+}
+
+Metrics Agent::UpdateDiscriminator(rl::ReplayBuffer& policy, rl::ReplayBuffer& expert, Rng& rng) {
+  Impl& a = *impl_;
+  if (!a.disc) return {};
+  // both sides' goals relabelled with future achieved goals at D's own share
+  const gail::DiscriminatorConfig& c = a.disc->Config();
+  MetricMeans mean;
+  for (int k = 0; k < c.updates_per_cycle; ++k) {
+    const Rows p = a.Normalise(policy.Sample(c.batch_size, c.relabel_p, a.env_reward));
+    const Rows e = a.Normalise(expert.Sample(c.batch_size, c.relabel_p, a.env_reward));
+    torch::Tensor policy_side = Impl::DIn(p.s, p.g, p.a);
+    if (a.scm) {
+      const torch::Tensor cf = a.Counterfactuals(a.config.cf_source == "expert" ? e : p, rng);
+      policy_side = torch::cat({policy_side, cf}, 0);
+    }
+    const gail::DiscriminatorMetrics m = a.disc->Update(Impl::DIn(e.s, e.g, e.a), policy_side);
+    mean.Add("gail/loss", m.loss);
+    mean.Add("gail/accuracy", m.accuracy);
+    mean.Add("gail/grad_penalty", m.grad_penalty);
+  }
+  return mean.Means();
+}
+
+void Agent::ResetDiscriminator(const gail::DiscriminatorConfig& config) {
+  Impl& a = *impl_;
+  if (!a.disc) throw Error("method " + a.config.method + " has no discriminator");
+  a.disc = std::make_unique<gail::Discriminator>(a.dims.obs + a.dims.goal + a.dims.action, config);
 }
 
 RewardSamples Agent::SampleRewards(rl::ReplayBuffer& policy, rl::ReplayBuffer& expert, int rows,

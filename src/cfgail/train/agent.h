@@ -71,6 +71,12 @@ class Agent {
   // One cycle of Algorithm 1 after the rollouts: SCM finetuning on D_E u D_pi, D updates on
   // eq. 7 / eq. 8, DDPG updates on eq. 9-10, target update. `expert` is null for her.
   Metrics TrainCycle(rl::ReplayBuffer& policy, rl::ReplayBuffer* expert, Rng& rng);
+  // The cycle's D updates alone (eq. 7, or eq. 8 with counterfactuals from `rng`), at D's own
+  // config: batch size, updates per cycle, relabelling share. Empty metrics for her.
+  Metrics UpdateDiscriminator(rl::ReplayBuffer& policy, rl::ReplayBuffer& expert, Rng& rng);
+  // A freshly initialised D (torch's global RNG) with `config` in place of the current one;
+  // throws Error for her.
+  void ResetDiscriminator(const gail::DiscriminatorConfig& config);
 
   // D on `rows` fresh relabelled rows of each side (empty for her).
   RewardSamples SampleRewards(rl::ReplayBuffer& policy, rl::ReplayBuffer& expert, int rows,

@@ -392,60 +392,21 @@ std::vector<float> Trainer::EpisodeRewards(const data::Episode& episode) {
 
 const std::vector<data::Episode>& Trainer::Demos() const { return impl_->demos; }
 
-namespace {
-
-// The goal-sensitivity probe: mean D along each demo (all steps, and the last kProbeEndSteps)
-// with its own goal, then with the goal of each of `goal_sources` in its place. A D that rewards
-// reaching the goal scores a demo lower under a goal it does not reach.
-std::vector<GoalProbeRow> ProbeGoals(Trainer& trainer, const std::vector<data::Episode>& goal_sources) {
-  std::vector<GoalProbeRow> rows;
-  const std::vector<data::Episode>& demos = trainer.Demos();
-  auto probe = [&](int demo, int goal_episode, double shift, const data::Episode& e) {
-    const std::vector<float> d = trainer.EpisodeRewards(e);
-    const std::vector<float> end(d.end() - std::min<long>(kProbeEndSteps, d.size()), d.end());
-    rows.push_back({demo, goal_episode, shift, MeanStd(d).first, MeanStd(end).first});
-  };
-  for (size_t i = 0; i < demos.size(); ++i) {
-    const data::Episode& demo = demos[i];
-    const double* own = demo.desired_goals.data();
-    probe(static_cast<int>(i), -1, 0.0, demo);
-    for (size_t j = 0; j < goal_sources.size(); ++j) {
-      const double* other = goal_sources[j].desired_goals.data();
-      probe(static_cast<int>(i), static_cast<int>(j), env::GoalDistance(other, own, demo.goal_dim),
-            WithDesiredGoal(demo, other));
-    }
+Metrics Trainer::RefitDiscriminator(const gail::DiscriminatorConfig& config, int cycles,
+                                    uint64_t seed) {
+  Impl& t = *impl_;
+  if (!t.expert_buffer) throw Error("method " + t.config.method + " has no discriminator to refit");
+  if (cycles <= 0) throw Error("refit cycles must be positive, got " + std::to_string(cycles));
+  torch::manual_seed(SplitSeed(seed, kTorchSeed));
+  t.buffer->Reseed(SplitSeed(seed, kPolicyBuffer));
+  t.expert_buffer->Reseed(SplitSeed(seed, kExpertBuffer));
+  Rng cf_rng(SplitSeed(seed, kCounterfactuals));
+  t.agent->ResetDiscriminator(config);
+  Metrics last;
+  for (int k = 0; k < cycles; ++k) {
+    last = t.agent->UpdateDiscriminator(*t.buffer, *t.expert_buffer, cf_rng);
   }
-  return rows;
-}
-
-}  // namespace
-
-Json EvaluateRun(const fs::path& run_dir, int episodes, uint64_t seed, bool write_rewards) {
-  if (episodes <= 0) throw Error("--episodes must be positive, got " + std::to_string(episodes));
-  std::unique_ptr<Trainer> trainer = Trainer::Resume(run_dir);
-  const std::vector<data::Episode> tests = trainer->TestEpisodes(episodes, seed);
-  Json result = {{"run", run_dir.string()},
-                 {"env", trainer->Config().env},
-                 {"method", trainer->Config().method},
-                 {"epoch", trainer->EpochsDone()},
-                 {"episodes", episodes},
-                 {"seed", seed},
-                 {"success_rate", SuccessRate(tests)}};
-  if (write_rewards && trainer->Config().GetMethod() != Method::kHer) {
-    std::vector<std::vector<float>> rewards;
-    for (const data::Episode& e : tests) rewards.push_back(trainer->EpisodeRewards(e));
-    WriteEvalRewards(run_dir / "eval_rewards.csv", tests, rewards);
-    result["rewards"] = (run_dir / "eval_rewards.csv").string();
-    const std::vector<GoalProbeRow> probe = ProbeGoals(*trainer, tests);
-    WriteGoalProbe(run_dir / "eval_goal_probe.csv", probe);
-    std::vector<float> own, other;
-    for (const GoalProbeRow& r : probe) (r.goal_episode < 0 ? own : other).push_back(r.d_mean);
-    result["goal_probe"] = (run_dir / "eval_goal_probe.csv").string();
-    result["d_demo_own_goal"] = MeanStd(own).first;
-    result["d_demo_other_goals"] = MeanStd(other).first;
-  }
-  WriteJsonFile(run_dir / "eval.json", result);
-  return result;
+  return last;
 }
 
 }  // namespace cfgail::train

@@ -11,6 +11,7 @@
 
 #include "cfgail/core/json.h"
 #include "cfgail/data/episode.h"
+#include "cfgail/train/agent.h"
 #include "cfgail/train/config.h"
 
 namespace cfgail::train {
@@ -47,22 +48,17 @@ class Trainer {
   std::vector<float> EpisodeRewards(const data::Episode& episode);
   // the run's demonstrations (its demos/ dataset)
   const std::vector<data::Episode>& Demos() const;
+  // A fresh D with `config` in place of the run's, trained alone for `cycles` cycles of D
+  // updates (eq. 7 / eq. 8) on the checkpoint's policy and expert buffers, with the policy, the
+  // SCM and the normalisers frozen; torch, the buffers' sampling and the counterfactuals seeded
+  // from `seed`. Returns the last cycle's mean metrics; writes nothing. Throws Error for her.
+  Metrics RefitDiscriminator(const gail::DiscriminatorConfig& config, int cycles, uint64_t seed);
 
  private:
   struct Impl;
   explicit Trainer(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
-
-// Loads the checkpoint of `run_dir`, runs `episodes` deterministic test episodes (seeds from
-// `seed`) and writes <run_dir>/eval.json. Returns {"success_rate", "episodes", "epoch", ...}.
-// With write_rewards, a run with a discriminator also gets <run_dir>/eval_rewards.csv, D along
-// every one of these episodes (WriteEvalRewards), named in the result as "rewards", and
-// <run_dir>/eval_goal_probe.csv, D along each demo with its own goal and with each evaluation
-// episode's goal (WriteGoalProbe), named as "goal_probe" beside the two means "d_demo_own_goal"
-// and "d_demo_other_goals".
-Json EvaluateRun(const std::filesystem::path& run_dir, int episodes, uint64_t seed,
-                 bool write_rewards = false);
 
 // The progress.csv columns, in order.
 const std::vector<std::string>& ProgressColumns();
