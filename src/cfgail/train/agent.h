@@ -2,7 +2,8 @@
 // and goal normalisers, DDPG (actor and critic), and for the imitation methods the discriminator
 // D(s, g, a) and for cf-goalgail the causal model (two VAEs). Acting and learning both go
 // through here, so the trainer, the evaluator and the benchmarks share one code path.
-// LibTorch stays behind the pimpl: this header is torch-free.
+// LibTorch types stay behind the pimpl: none appears in this interface (config.h still brings
+// the torch headers in, through the module configs it holds).
 #pragma once
 
 #include <filesystem>
