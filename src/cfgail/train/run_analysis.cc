@@ -83,9 +83,6 @@ Json RefitRun(const fs::path& run_dir, const fs::path& out_dir, const RefitOptio
     }
   }
   std::unique_ptr<Trainer> trainer = Trainer::Resume(run_dir);
-  if (trainer->Config().GetMethod() == Method::kHer) {
-    throw Error(run_dir.string() + ": method her has no discriminator to refit");
-  }
   std::error_code unused;
   if (fs::exists(out_dir) && fs::equivalent(out_dir, run_dir, unused)) {
     throw Error("refit: --out must not be the run directory " + run_dir.string());

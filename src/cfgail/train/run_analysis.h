@@ -34,8 +34,8 @@ struct RefitOptions {
 // changed by options.overrides, then writes the refitted D's goal probe over the evaluation
 // episodes' goals to <out_dir>/eval_goal_probe.csv and <out_dir>/refit.json: the run, its
 // epoch, the D config used, cycles, seed, the last cycle's gail/* metrics, "goal_probe",
-// "d_demo_own_goal", "d_demo_other_goals". The run directory is not written. Throws Error for
-// her, for an override outside discriminator.*, and when out_dir is run_dir.
+// "d_demo_own_goal", "d_demo_other_goals". The run directory is not written. Throws Error, and
+// writes nothing, for her, for an override outside discriminator.*, and when out_dir is run_dir.
 Json RefitRun(const std::filesystem::path& run_dir, const std::filesystem::path& out_dir,
               const RefitOptions& options);
 

@@ -395,7 +395,9 @@ const std::vector<data::Episode>& Trainer::Demos() const { return impl_->demos; 
 Metrics Trainer::RefitDiscriminator(const gail::DiscriminatorConfig& config, int cycles,
                                     uint64_t seed) {
   Impl& t = *impl_;
-  if (!t.expert_buffer) throw Error("method " + t.config.method + " has no discriminator to refit");
+  if (!t.expert_buffer) {
+    throw Error(t.run_dir.string() + ": method " + t.config.method + " has no discriminator to refit");
+  }
   if (cycles <= 0) throw Error("refit cycles must be positive, got " + std::to_string(cycles));
   torch::manual_seed(SplitSeed(seed, kTorchSeed));
   t.buffer->Reseed(SplitSeed(seed, kPolicyBuffer));
