@@ -566,21 +566,23 @@ def find_refits(root):
 
 
 def refit_lines(refits):
-    """Markdown lines: per task, the goal probe of D refitted alone on finished runs' frozen
-    buffers (`cfgail refit-d`), per method, D relabelling share and refit cycles (mean +- std over
-    runs). Empty without refits."""
+    """Markdown lines: per task and number of demos (the demos its probe scores), the goal probe
+    of D refitted alone on finished runs' frozen buffers (`cfgail refit-d`), per method, D
+    relabelling share and refit cycles (mean +- std over runs). Empty without refits."""
     groups = collections.defaultdict(list)
     for folder in refits:
         with open(os.path.join(folder, "refit.json")) as f:
             r = json.load(f)
-        key = (r["env"], r["method"], r["discriminator"]["relabel_p"], r["cycles"])
+        demos = len({row["demo"] for row in evaluation_csv(folder, "eval_goal_probe")})
+        key = (r["env"], demos, r["method"], r["discriminator"]["relabel_p"], r["cycles"])
         groups[key].append((folder, r["last_cycle"]["gail/accuracy"]))
     names = probe_bin_names()
     lines = []
-    for task in sorted({k[0] for k in groups}):
-        keys = sorted((k for k in groups if k[0] == task),
-                      key=lambda k: (METHOD_ORDER.index(k[1]), -k[2], k[3]))
-        lines += [f"### {task}: D refitted alone on the frozen buffers of finished runs", "",
+    for task, demos in sorted({k[:2] for k in groups}):
+        keys = sorted((k for k in groups if k[:2] == (task, demos)),
+                      key=lambda k: (METHOD_ORDER.index(k[2]), -k[3], k[4]))
+        lines += [f"### {task}, {demos} demos: D refitted alone on the frozen buffers of finished "
+                  "runs", "",
                   "A fresh D trained for the given cycles on each run's final policy and expert "
                   "buffers (policy, SCM and normalisers frozen) with D's relabelling share as "
                   "given, then probed as above; accuracy: D's on its last cycle's batches.", "",
@@ -593,7 +595,7 @@ def refit_lines(refits):
                 cells = np.array([probe_bins(evaluation_csv(f, "eval_goal_probe"), column)
                                   for f in folders])
                 accuracy = mean_std_cell([a for _, a in groups[key]])
-                lines.append(f"| {key[1]} | {key[2]:g} | {key[3]} | {steps} | {len(folders)} | "
+                lines.append(f"| {key[2]} | {key[3]:g} | {key[4]} | {steps} | {len(folders)} | "
                              f"{accuracy} | " + " | ".join(probe_cells(cells)) + " |")
         lines.append("")
     return lines
