@@ -6,9 +6,9 @@
 Every folder under RESULTS_DIR (default results/) with a config.json and a progress.csv is a run.
 Runs are grouped by their resolved config: task, number of demos, and a label made of the method
 and the variant keys (VARIANT_KEYS: sigma and source of the counterfactuals, policy input,
-reward, episodes and updates per cycle, batch size, bf16 matmuls, D's relabelling share) that
-differ from their defaults. It writes, per task, into FIGURES_DIR (default RESULTS_DIR/figures),
-each PNG with a CSV of what it plots:
+reward, episodes and updates per cycle, batch size, bf16 matmuls, D's relabelling share and
+mismatched negatives) that differ from their defaults. It writes, per task, into FIGURES_DIR
+(default RESULTS_DIR/figures), each PNG with a CSV of what it plots:
   fig4_<task>.png      test success against env steps, the 10-demo groups (paper Fig. 4)
   fig5_<task>.png      distributions of D on expert, policy and counterfactual data (Fig. 5)
   fig6_<task>.png      D per timestep along an expert, a successful and a failed episode (Fig. 6),
@@ -16,8 +16,8 @@ each PNG with a CSV of what it plots:
                        evaluation episodes when all have eval_rewards from `cfgail eval --rewards`)
   fig7_<task>.png      final success against the number of demos, when several counts ran (Fig. 7)
   cf_quality_<task>.png  |a' - expert(s, g')| of counterfactual actions, with and without abduction
-  ablation_<task>.png  imitation variants (sigma, source, D's relabelling) beside the defaults,
-                       when they ran
+  ablation_<task>.png  imitation variants (sigma, source, D's relabelling and mismatch) beside
+                       the defaults, when they ran
   goal_probe_<task>.png  D along the demonstrations with their own goal and with other goals,
                        against how far those are (the runs' eval_goal_probe from `cfgail eval
                        --rewards`)
@@ -61,6 +61,7 @@ VARIANT_KEYS = {
     "batch_size": ("batch_size", 256, IMITATION + ["her"]),
     "ddpg.bf16_matmul": ("bf16", False, IMITATION + ["her"]),
     "discriminator.relabel_p": ("d_relabel", 0.8, IMITATION),
+    "discriminator.mismatch_p": ("d_mismatch", 0.0, IMITATION),
 }
 METHOD_ORDER = ["goalgail", "cf-goalgail", "her"]
 
@@ -568,34 +569,38 @@ def find_refits(root):
 def refit_lines(refits):
     """Markdown lines: per task and number of demos (the demos its probe scores), the goal probe
     of D refitted alone on finished runs' frozen buffers (`cfgail refit-d`), per method, D
-    relabelling share and refit cycles (mean +- std over runs). Empty without refits."""
+    relabelling share, share of mismatched negatives and refit cycles (mean +- std over runs).
+    Empty without refits."""
     groups = collections.defaultdict(list)
     for folder in refits:
         with open(os.path.join(folder, "refit.json")) as f:
             r = json.load(f)
         demos = len({row["demo"] for row in evaluation_csv(folder, "eval_goal_probe")})
-        key = (r["env"], demos, r["method"], r["discriminator"]["relabel_p"], r["cycles"])
+        d = r["discriminator"]
+        key = (r["env"], demos, r["method"], d["relabel_p"], d.get("mismatch_p", 0.0), r["cycles"])
         groups[key].append((folder, r["last_cycle"]["gail/accuracy"]))
     names = probe_bin_names()
     lines = []
     for task, demos in sorted({k[:2] for k in groups}):
         keys = sorted((k for k in groups if k[:2] == (task, demos)),
-                      key=lambda k: (METHOD_ORDER.index(k[2]), -k[3], k[4]))
+                      key=lambda k: (METHOD_ORDER.index(k[2]), -k[3], k[4], k[5]))
         lines += [f"### {task}, {demos} demos: D refitted alone on the frozen buffers of finished "
                   "runs", "",
                   "A fresh D trained for the given cycles on each run's final policy and expert "
-                  "buffers (policy, SCM and normalisers frozen) with D's relabelling share as "
-                  "given, then probed as above; accuracy: D's on its last cycle's batches.", "",
-                  "| method | D relabel_p | cycles | steps | runs | accuracy | " +
+                  "buffers (policy, SCM and normalisers frozen) with D's relabelling share and "
+                  "share of goal-mismatched expert negatives as given, then probed as above; "
+                  "accuracy: D's on its last cycle's batches.", "",
+                  "| method | D relabel_p | D mismatch_p | cycles | steps | runs | accuracy | " +
                   " | ".join(names) + " | fall |",
-                  "|---|---|---|---|---|---|" + "---|" * len(names) + "---|"]
+                  "|---|---|---|---|---|---|---|" + "---|" * len(names) + "---|"]
         for column, steps, _ in PROBE_MEASURES:
             for key in keys:
                 folders = [f for f, _ in groups[key]]
                 cells = np.array([probe_bins(evaluation_csv(f, "eval_goal_probe"), column)
                                   for f in folders])
                 accuracy = mean_std_cell([a for _, a in groups[key]])
-                lines.append(f"| {key[2]} | {key[3]:g} | {key[4]} | {steps} | {len(folders)} | "
+                lines.append(f"| {key[2]} | {key[3]:g} | {key[4]:g} | {key[5]} | {steps} | "
+                             f"{len(folders)} | "
                              f"{accuracy} | " + " | ".join(probe_cells(cells)) + " |")
         lines.append("")
     return lines

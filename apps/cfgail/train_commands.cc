@@ -168,7 +168,8 @@ void AddRefitCommand(CLI::App& app) {
                   "Cycles of D updates (discriminator.updates_per_cycle each, > 0)")
       ->capture_default_str();
   cmd->add_option("--set", options->overrides,
-                  "Change a D config key, repeatable: --set discriminator.relabel_p=0");
+                  "Change a D config key, repeatable: --set discriminator.relabel_p=0 "
+                  "--set discriminator.mismatch_p=0.5");
   cmd->add_option("--episodes", options->episodes,
                   "Evaluation episodes whose goals the probe uses (> 0)")
       ->capture_default_str();
@@ -179,11 +180,13 @@ void AddRefitCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->callback([=] {
     const Json r = train::RefitRun(*dir, *out, *options);
-    std::printf("%s (%s on %s, epoch %d): D refitted for %d cycles, relabel_p %g\n"
+    std::printf("%s (%s on %s, epoch %d): D refitted for %d cycles, relabel_p %g, "
+                "mismatch_p %g\n"
                 "D on the demos: %.3f with their own goals, %.3f with the episodes' goals (%s)\n",
                 dir->c_str(), r["method"].get<std::string>().c_str(),
                 r["env"].get<std::string>().c_str(), r["epoch"].get<int>(), options->cycles,
-                r["discriminator"]["relabel_p"].get<double>(), r["d_demo_own_goal"].get<double>(),
+                r["discriminator"]["relabel_p"].get<double>(),
+                r["discriminator"]["mismatch_p"].get<double>(), r["d_demo_own_goal"].get<double>(),
                 r["d_demo_other_goals"].get<double>(), r["goal_probe"].get<std::string>().c_str());
   });
 }

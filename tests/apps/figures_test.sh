@@ -64,24 +64,25 @@ run her/push-s0 her 10 0.05 0.2 0.10
 run goalgail/push-d5-s0 goalgail 5 0.05 0.3 0.30
 run cf-goalgail/push-d5-s0 cf-goalgail 5 0.05 0.5 0.50
 # refits of D (`cfgail refit-d`): two 10-demo goalgail ones with relabel_p 0 (own goal 0.9, the
-# goal 0.4 away 0.1 and 0.3: falls 0.8 and 0.6) and one of a 5-demo run's, probing 2 demos
-refit() {  # dir, relabel_p, accuracy, D with the far goal, demos probed
+# goal 0.4 away 0.1 and 0.3: falls 0.8 and 0.6), written before D had mismatch_p (so 0), and one
+# of a 5-demo run's with mismatch_p 0.5, probing 2 demos
+refit() {  # dir, relabel_p, accuracy, D with the far goal, demos probed[, mismatch_p]
   local d="$work/results/refit-d/$1"
   mkdir -p "$d"
   echo "{\"env\": \"FetchPush\", \"method\": \"goalgail\", \"cycles\": 50," \
-       "\"discriminator\": {\"relabel_p\": $2}, \"last_cycle\": {\"gail/accuracy\": $3}}" \
-       > "$d/refit.json"
+       "\"discriminator\": {\"relabel_p\": $2${6:+, \"mismatch_p\": $6}}," \
+       "\"last_cycle\": {\"gail/accuracy\": $3}}" > "$d/refit.json"
   { echo "demo,goal_episode,goal_shift,d_mean,d_end"
     for demo in $(seq 0 $(($5 - 1))); do echo "$demo,-1,0,0.9,0.9"; echo "$demo,0,0.4,$4,$4"; done
   } | gzip -n > "$d/eval_goal_probe.csv.gz"
 }
-refit a 0 0.9 0.1 1; refit b 0 0.7 0.3 1; refit c 0.8 1.0 0.5 2
+refit a 0 0.9 0.1 1; refit b 0 0.7 0.3 1; refit c 0.8 1.0 0.5 2 0.5
 "$python" "$src/experiments/figures.py" "$work/results"
 summary="$work/results/SUMMARY.md"
 grep -q "^### FetchPush, 1 demos: D refitted alone" "$summary"
-grep -q "| goalgail | 0 | 50 | all steps | 2 | 0.80 +- 0.10 | 0.90 +- 0.00 | - | - | - | - | 0.20 +- 0.10 | 0.70 +- 0.10 |" "$summary"
+grep -q "| goalgail | 0 | 0 | 50 | all steps | 2 | 0.80 +- 0.10 | 0.90 +- 0.00 | - | - | - | - | 0.20 +- 0.10 | 0.70 +- 0.10 |" "$summary"
 grep -q "^### FetchPush, 2 demos: D refitted alone" "$summary"
-grep -q "| goalgail | 0.8 | 50 | last 10 steps | 1 | 1.00 +- 0.00 | 0.90 +- 0.00 | - | - | - | - | 0.50 +- 0.00 | 0.40 +- 0.00 |" "$summary"
+grep -q "| goalgail | 0.8 | 0.5 | 50 | last 10 steps | 1 | 1.00 +- 0.00 | 0.90 +- 0.00 | - | - | - | - | 0.50 +- 0.00 | 0.40 +- 0.00 |" "$summary"
 cat "$summary"
 # the 10-demo table: goalgail first; cf-goalgail final 0.9 vs 0.5 (t = 2.828, df 2: p = 0.106),
 # evaluated 0.75 vs 0.45 (t = 4.243, df 2: p = 0.051); the variant and her after them

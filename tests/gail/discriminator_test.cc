@@ -1,12 +1,15 @@
 // Tests of the Discriminator: config validation and JSON, learning to separate two Gaussians,
-// the gradient penalty inside Update, and checkpoint round trips.
+// goal-mismatched negatives making D goal-specific, the gradient penalty inside Update, and
+// checkpoint round trips.
 #include "cfgail/gail/discriminator.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
+#include <utility>
 
 #include "cfgail/core/error.h"
 
@@ -66,6 +69,8 @@ TEST_F(DiscriminatorTest, ConfigErrorsNameTheKey) {
   EXPECT_NE(message({{"reward_clip", 0.0}}).find("reward_clip"), std::string::npos);
   EXPECT_NE(message({{"relabel_p", 1.5}}).find("relabel_p must be in [0, 1], got 1.5"),
             std::string::npos);
+  EXPECT_NE(message({{"mismatch_p", -0.1}}).find("mismatch_p must be in [0, 1], got -0.1"),
+            std::string::npos);
   DiscriminatorConfig bad;
   bad.batch_size = 0;
   EXPECT_THROW(Discriminator(kDim, bad), Error);
@@ -93,6 +98,43 @@ TEST_F(DiscriminatorTest, SeparatesTwoGaussians) {
     EXPECT_GT(d.Reward(Expert(100), t).mean().item<double>(),
               d.Reward(Policy(100), t).mean().item<double>());
   }
+}
+
+// Rows (s, g, a) of a toy goal task: s, g ~ N(0, 1), a = (g - s, style), the style +1 for the
+// expert and -1 for the policy, which heads to its goal as well as the expert does. Without
+// mismatched negatives D tells the sides apart by style alone and scores the expert's action
+// under another goal as expert; with them it must check a0 = g - s too.
+TEST_F(DiscriminatorTest, MismatchedGoalsTeachDTheGoal) {
+  const auto rows = [](int n, float style) {
+    const torch::Tensor s = torch::randn({n, 1}), g = torch::randn({n, 1});
+    return std::array<torch::Tensor, 3>{s, g, torch::cat({g - s, torch::full({n, 1}, style)}, 1)};
+  };
+  const auto d_in = [](const std::array<torch::Tensor, 3>& r) {
+    return torch::cat({r[0], r[1], r[2]}, 1);
+  };
+  const auto train = [&](double mismatch_p) {
+    torch::manual_seed(2);
+    Discriminator d(kDim, SmallConfig());
+    for (int step = 0; step < 600; ++step) {
+      const auto expert = rows(64, 1.0f);
+      const torch::Tensor policy_side = torch::cat(
+          {d_in(rows(64, -1.0f)), MismatchedGoalRows(expert[0], expert[1], expert[2], mismatch_p)},
+          0);
+      d.Update(d_in(expert), policy_side);
+    }
+    // mean D on held-out expert rows with their own goals and with mismatched ones
+    const auto held_out = rows(1000, 1.0f);
+    const torch::Tensor mismatched =
+        MismatchedGoalRows(held_out[0], held_out[1], held_out[2], 1.0);
+    return std::pair<double, double>{d.Prob(d_in(held_out)).mean().item<double>(),
+                                     d.Prob(mismatched).mean().item<double>()};
+  };
+  const auto [own_plain, other_plain] = train(0.0);
+  const auto [own, other] = train(1.0);
+  EXPECT_GT(own_plain, 0.9);
+  EXPECT_GT(other_plain, 0.9) << "own goal " << own_plain;  // goal-indifferent
+  EXPECT_GT(own, 0.7);
+  EXPECT_LT(other, 0.3) << "own goal " << own;  // goal-specific
 }
 
 TEST_F(DiscriminatorTest, GradientPenaltyEntersTheUpdate) {

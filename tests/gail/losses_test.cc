@@ -1,5 +1,5 @@
-// Tests of the pure gail functions: GAIL loss against hand values, reward transforms, the
-// gradient penalty.
+// Tests of the pure gail functions: GAIL loss against hand values, reward transforms,
+// goal-mismatched rows, the gradient penalty.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -72,6 +72,23 @@ TEST(RewardTransformTest, NamesRoundTripAndBadNamesAreErrors) {
     EXPECT_NE(message.find("'sigmoid'"), std::string::npos) << message;
     EXPECT_NE(message.find("neg-log-1m-d"), std::string::npos) << message;
   }
+}
+
+TEST(MismatchedGoalRowsTest, TakeTheShareOfRowsEachWithThePreviousRowsGoal) {
+  // 4 rows: s = row index, g = (10 + row, 20 + row), a = -row
+  const torch::Tensor s = torch::arange(4, torch::kFloat32).reshape({4, 1});
+  const torch::Tensor g = torch::stack({s.squeeze(1) + 10, s.squeeze(1) + 20}, 1);
+  const torch::Tensor a = -s;
+  const torch::Tensor rows = MismatchedGoalRows(s, g, a, 0.5);
+  ASSERT_EQ(rows.sizes(), (std::vector<int64_t>{2, 4}));
+  // row 0 has row 3's goal, row 1 row 0's; s and a stay
+  EXPECT_TRUE(torch::equal(rows, torch::tensor({{0.0f, 13.0f, 23.0f, 0.0f},
+                                                 {1.0f, 10.0f, 20.0f, -1.0f}})));
+  EXPECT_EQ(MismatchedGoalRows(s, g, a, 1.0).size(0), 4);
+  EXPECT_EQ(MismatchedGoalRows(s, g, a, 0.0).size(0), 0);
+  EXPECT_EQ(MismatchedGoalRows(s, g, a, 0.3).size(0), 1);  // round(1.2)
+  EXPECT_THROW(MismatchedGoalRows(s, g, a, 1.5), c10::Error);
+  EXPECT_THROW(MismatchedGoalRows(s, g.slice(0, 0, 3), a, 0.5), c10::Error);
 }
 
 TEST(GradientPenaltyTest, IsZeroForALinearUnitNormCritic) {

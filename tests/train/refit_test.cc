@@ -110,6 +110,14 @@ TEST_P(RefitTest, RefitsDAloneAndLeavesTheRunAsItWas) {
   const Json d = RefitRun(run, out / "d", relabelled);
   EXPECT_EQ(d["discriminator"]["relabel_p"], 0.8);
   EXPECT_NE(d["d_demo_own_goal"], r["d_demo_own_goal"]);
+  // goal-mismatched expert negatives enter D's update
+  EXPECT_EQ(r["discriminator"]["mismatch_p"], 0.0);
+  RefitOptions mismatched = options;
+  mismatched.overrides.push_back("discriminator.mismatch_p=0.5");
+  const Json e = RefitRun(run, out / "e", mismatched);
+  EXPECT_EQ(e["discriminator"]["mismatch_p"], 0.5);
+  EXPECT_NE(e["last_cycle"]["gail/loss"], r["last_cycle"]["gail/loss"]);
+  EXPECT_NE(e["d_demo_other_goals"], r["d_demo_other_goals"]);
 }
 
 INSTANTIATE_TEST_SUITE_P(Methods, RefitTest, ::testing::Values("goalgail", "cf-goalgail"),

@@ -31,6 +31,9 @@ void DiscriminatorConfig::Validate() const {
   if (!(relabel_p >= 0.0 && relabel_p <= 1.0)) {
     fail("relabel_p must be in [0, 1], got " + Json(relabel_p).dump());
   }
+  if (!(mismatch_p >= 0.0 && mismatch_p <= 1.0)) {
+    fail("mismatch_p must be in [0, 1], got " + Json(mismatch_p).dump());
+  }
 }
 
 Json DiscriminatorConfig::ToJson() const {
@@ -40,7 +43,8 @@ Json DiscriminatorConfig::ToJson() const {
               {"updates_per_cycle", updates_per_cycle},
               {"grad_penalty", grad_penalty},
               {"reward_clip", reward_clip},
-              {"relabel_p", relabel_p}};
+              {"relabel_p", relabel_p},
+              {"mismatch_p", mismatch_p}};
 }
 
 DiscriminatorConfig DiscriminatorConfig::FromJson(const Json& j) {
@@ -54,6 +58,7 @@ DiscriminatorConfig DiscriminatorConfig::FromJson(const Json& j) {
   c.grad_penalty = JsonGet<double>(m, "grad_penalty", kWhere);
   c.reward_clip = JsonGet<double>(m, "reward_clip", kWhere);
   c.relabel_p = JsonGet<double>(m, "relabel_p", kWhere);
+  c.mismatch_p = JsonGet<double>(m, "mismatch_p", kWhere);
   c.Validate();
   return c;
 }

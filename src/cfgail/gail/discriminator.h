@@ -30,6 +30,10 @@ struct DiscriminatorConfig {
   double grad_penalty = 0.0;   // lambda of the gradient penalty on expert/policy interpolates (0 = off)
   double reward_clip = 10.0;   // |r| clip of the log transforms
   double relabel_p = 0.8;      // HER 'future' share of the expert and policy tuples D trains on
+  // share of each expert batch also put on D's policy side with another row's goal
+  // (MismatchedGoalRows): the expert's action under a goal it was not heading to is not expert
+  // behaviour for that goal. 0: GoalGAIL and the paper. Beyond the paper.
+  double mismatch_p = 0.0;
 
   void Validate() const;
   Json ToJson() const;
@@ -40,6 +44,12 @@ struct DiscriminatorConfig {
 // counterfactual) tuples towards 0. expert_logits [E, 1], policy_logits [P, 1] -> scalar
 // = mean_E softplus(-l) / 2 + mean_P softplus(l) / 2 (each side weighted equally).
 torch::Tensor GailLoss(const torch::Tensor& expert_logits, const torch::Tensor& policy_logits);
+
+// Goal-mismatched rows for D's policy side: the first round(share * B) rows of an expert batch,
+// each with the goal of the row before it (the batch's goals rolled by one).
+// s [B, obs], g [B, goal], a [B, act], share in [0, 1] -> [round(share * B), obs + goal + act]
+torch::Tensor MismatchedGoalRows(const torch::Tensor& s, const torch::Tensor& g,
+                                 const torch::Tensor& a, double share);
 
 // WGAN-GP style penalty (Gulrajani et al. 2017, as GoalGAIL used):
 // mean over x_hat = eps * expert + (1 - eps) * policy, eps ~ U(0, 1) per row, of

@@ -1,6 +1,7 @@
-// The pure functions of gail: the GAIL loss (eq. 7 / eq. 8), the gradient penalty and the
-// transforms from logits to rewards.
+// The pure functions of gail: the GAIL loss (eq. 7 / eq. 8), goal-mismatched negatives, the
+// gradient penalty and the transforms from logits to rewards.
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "cfgail/core/error.h"
@@ -37,6 +38,19 @@ torch::Tensor GailLoss(const torch::Tensor& expert_logits, const torch::Tensor& 
   const torch::Tensor expert_term = F::softplus(-expert_logits).mean();
   const torch::Tensor policy_term = F::softplus(policy_logits).mean();
   return 0.5 * (expert_term + policy_term);
+}
+
+// the first round(share * B) rows, each with the goal of the row before it (row 0 takes row B-1's)
+// s [B, obs], g [B, goal], a [B, act] -> [round(share * B), obs + goal + act]
+torch::Tensor MismatchedGoalRows(const torch::Tensor& s, const torch::Tensor& g,
+                                 const torch::Tensor& a, double share) {
+  TORCH_CHECK(s.dim() == 2 && g.dim() == 2 && a.dim() == 2 && s.size(0) == g.size(0) &&
+                  s.size(0) == a.size(0),
+              "MismatchedGoalRows: s, g and a must be [B, *] with the same B");
+  TORCH_CHECK(share >= 0.0 && share <= 1.0, "MismatchedGoalRows: share must be in [0, 1], got ",
+              share);
+  const int64_t k = std::llround(share * static_cast<double>(s.size(0)));
+  return torch::cat({s, torch::roll(g, 1, 0), a}, 1).slice(0, 0, k);
 }
 
 // expert_in [E, d], policy_in [P, d] -> scalar

@@ -303,6 +303,11 @@ Metrics Agent::UpdateDiscriminator(rl::ReplayBuffer& policy, rl::ReplayBuffer& e
       const torch::Tensor cf = a.Counterfactuals(a.config.cf_source == "expert" ? e : p, rng);
       policy_side = torch::cat({policy_side, cf}, 0);
     }
+    // expert rows under another row's goal as negatives too (discriminator.mismatch_p)
+    if (c.mismatch_p > 0) {
+      policy_side =
+          torch::cat({policy_side, gail::MismatchedGoalRows(e.s, e.g, e.a, c.mismatch_p)}, 0);
+    }
     const gail::DiscriminatorMetrics m = a.disc->Update(Impl::DIn(e.s, e.g, e.a), policy_side);
     mean.Add("gail/loss", m.loss);
     mean.Add("gail/accuracy", m.accuracy);
