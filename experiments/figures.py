@@ -424,14 +424,14 @@ def probe_bins(rows, column):
 
 
 def probe_groups(by_demos, count):
-    """[(label, {column: array [runs, bins]})] of the imitation groups at `count` demos whose runs
-    all have a goal probe, for each of PROBE_MEASURES."""
+    """[(label, {column: array [runs, bins]})] of the imitation groups at `count` demos, variants
+    included (their D differs), whose runs all have a goal probe, for each of PROBE_MEASURES."""
     groups = []
-    for label, runs in curve_groups(by_demos, count):
+    labels = by_demos.get(count, {})
+    for label in ordered(l for l in labels if l.split(" ")[0] in IMITATION):
         # eval_goal_probe: D along each demo with its own goal (goal_episode -1) and with each
         # evaluation episode's goal in its place
-        probes = [evaluation_csv(r, "eval_goal_probe") for r in runs] if label in IMITATION \
-            else [None]
+        probes = [evaluation_csv(r, "eval_goal_probe") for r in labels[label]]
         if all(p is not None for p in probes):
             groups.append((label, {c: np.array([probe_bins(p, c) for p in probes])
                                    for c, _, _ in PROBE_MEASURES}))
