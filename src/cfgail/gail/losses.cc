@@ -50,7 +50,7 @@ torch::Tensor MismatchedGoalRows(const torch::Tensor& s, const torch::Tensor& g,
   TORCH_CHECK(share >= 0.0 && share <= 1.0, "MismatchedGoalRows: share must be in [0, 1], got ",
               share);
   const int64_t k = std::llround(share * static_cast<double>(s.size(0)));
-  return torch::cat({s, torch::roll(g, 1, 0), a}, 1).slice(0, 0, k);
+  return torch::cat({s.slice(0, 0, k), torch::roll(g, 1, 0).slice(0, 0, k), a.slice(0, 0, k)}, 1);
 }
 
 // expert_in [E, d], policy_in [P, d] -> scalar
