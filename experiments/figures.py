@@ -114,10 +114,15 @@ def group_runs(runs):
     return groups
 
 
+def label_method(label):
+    """The method a group label starts with ("cf-goalgail sigma=0.1" -> "cf-goalgail")."""
+    return label.split(" ")[0]
+
+
 def ordered(labels):
     """Labels with the base methods first (goalgail first: p-values are against it)."""
     def key(label):
-        method = label.split(" ")[0]
+        method = label_method(label)
         return (METHOD_ORDER.index(method) if method in METHOD_ORDER else 99, label)
     return sorted(labels, key=key)
 
@@ -380,7 +385,7 @@ def figure_cf_quality(task, by_demos, out):
 def figure_ablation(task, by_demos, out):
     """Variants of the imitation methods beside their defaults, 10 demos."""
     labels = by_demos.get(10, {})
-    variants = [l for l in labels if " " in l and l.split(" ")[0] in IMITATION]
+    variants = [l for l in labels if " " in l and label_method(l) in IMITATION]
     if not variants:
         return False
     groups = [(l, labels[l]) for l in ordered(labels) if l in variants or l in IMITATION]
@@ -428,7 +433,7 @@ def probe_groups(by_demos, count):
     included (their D differs), whose runs all have a goal probe, for each of PROBE_MEASURES."""
     groups = []
     labels = by_demos.get(count, {})
-    for label in ordered(l for l in labels if l.split(" ")[0] in IMITATION):
+    for label in ordered(l for l in labels if label_method(l) in IMITATION):
         # eval_goal_probe: D along each demo with its own goal (goal_episode -1) and with each
         # evaluation episode's goal in its place
         probes = [evaluation_csv(r, "eval_goal_probe") for r in labels[label]]
@@ -566,6 +571,11 @@ def find_refits(root):
     return sorted(folder for folder, _, files in os.walk(root) if "refit.json" in files)
 
 
+# a group of refits: task, demos probed, method, D's relabel_p and mismatch_p, refit cycles
+RefitKey = collections.namedtuple("RefitKey",
+                                  "env demos method relabel_p mismatch_p cycles")
+
+
 def refit_lines(refits):
     """Markdown lines: per task and number of demos (the demos its probe scores), the goal probe
     of D refitted alone on finished runs' frozen buffers (`cfgail refit-d`), per method, D
@@ -577,13 +587,15 @@ def refit_lines(refits):
             r = json.load(f)
         demos = len({row["demo"] for row in evaluation_csv(folder, "eval_goal_probe")})
         d = r["discriminator"]
-        key = (r["env"], demos, r["method"], d["relabel_p"], d.get("mismatch_p", 0.0), r["cycles"])
+        key = RefitKey(r["env"], demos, r["method"], d["relabel_p"], d.get("mismatch_p", 0.0),
+                       r["cycles"])
         groups[key].append((folder, r["last_cycle"]["gail/accuracy"]))
     names = probe_bin_names()
     lines = []
-    for task, demos in sorted({k[:2] for k in groups}):
-        keys = sorted((k for k in groups if k[:2] == (task, demos)),
-                      key=lambda k: (METHOD_ORDER.index(k[2]), -k[3], k[4], k[5]))
+    for task, demos in sorted({(k.env, k.demos) for k in groups}):
+        keys = sorted((k for k in groups if (k.env, k.demos) == (task, demos)),
+                      key=lambda k: (METHOD_ORDER.index(k.method), -k.relabel_p, k.mismatch_p,
+                                     k.cycles))
         lines += [f"### {task}, {demos} demos: D refitted alone on the frozen buffers of finished "
                   "runs", "",
                   "A fresh D trained for the given cycles on each run's final policy and expert "
@@ -599,9 +611,9 @@ def refit_lines(refits):
                 cells = np.array([probe_bins(evaluation_csv(f, "eval_goal_probe"), column)
                                   for f in folders])
                 accuracy = mean_std_cell([a for _, a in groups[key]])
-                lines.append(f"| {key[2]} | {key[3]:g} | {key[4]:g} | {key[5]} | {steps} | "
-                             f"{len(folders)} | "
-                             f"{accuracy} | " + " | ".join(probe_cells(cells)) + " |")
+                lines.append(f"| {key.method} | {key.relabel_p:g} | {key.mismatch_p:g} | "
+                             f"{key.cycles} | {steps} | {len(folders)} | {accuracy} | " +
+                             " | ".join(probe_cells(cells)) + " |")
         lines.append("")
     return lines
 

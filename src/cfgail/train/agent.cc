@@ -3,6 +3,7 @@
 #include <torch/torch.h>
 
 #include <cmath>
+#include <vector>
 
 #include "cfgail/core/error.h"
 #include "cfgail/gail/discriminator.h"
@@ -298,17 +299,17 @@ Metrics Agent::UpdateDiscriminator(rl::ReplayBuffer& policy, rl::ReplayBuffer& e
   for (int k = 0; k < c.updates_per_cycle; ++k) {
     const Rows p = a.Normalise(policy.Sample(c.batch_size, c.relabel_p, a.env_reward));
     const Rows e = a.Normalise(expert.Sample(c.batch_size, c.relabel_p, a.env_reward));
-    torch::Tensor policy_side = Impl::DIn(p.s, p.g, p.a);
+    // D's policy side: the policy's tuples, eq. 8's counterfactuals, and expert rows under
+    // another row's goal (discriminator.mismatch_p), joined once
+    std::vector<torch::Tensor> policy_side = {Impl::DIn(p.s, p.g, p.a)};
     if (a.scm) {
-      const torch::Tensor cf = a.Counterfactuals(a.config.cf_source == "expert" ? e : p, rng);
-      policy_side = torch::cat({policy_side, cf}, 0);
+      policy_side.push_back(a.Counterfactuals(a.config.cf_source == "expert" ? e : p, rng));
     }
-    // expert rows under another row's goal as negatives too (discriminator.mismatch_p)
     if (c.mismatch_p > 0) {
-      policy_side =
-          torch::cat({policy_side, gail::MismatchedGoalRows(e.s, e.g, e.a, c.mismatch_p)}, 0);
+      policy_side.push_back(gail::MismatchedGoalRows(e.s, e.g, e.a, c.mismatch_p));
     }
-    const gail::DiscriminatorMetrics m = a.disc->Update(Impl::DIn(e.s, e.g, e.a), policy_side);
+    const gail::DiscriminatorMetrics m =
+        a.disc->Update(Impl::DIn(e.s, e.g, e.a), torch::cat(policy_side, 0));
     mean.Add("gail/loss", m.loss);
     mean.Add("gail/accuracy", m.accuracy);
     mean.Add("gail/grad_penalty", m.grad_penalty);
