@@ -10,7 +10,9 @@ each run is repeated once per variant with its keys set, in <run dir>-<name>; th
 plain run dir) and "root" (where run dirs go). Each
 (task, count, seed) gets its demos recorded once under <root>/demos/ and shared by all methods,
 so both methods see the same demonstrations. A finished run is skipped, an interrupted one is
-resumed from its checkpoint, so the sweep can be stopped and started again at any time. Configs
+resumed from its checkpoint, so the sweep can be stopped and started again at any time. A run
+collected into results/<method>/<name> (experiments/collect_results.sh) with all its epochs counts
+as finished too, so a fresh clone, which has no runs/, goes on where the committed results stop. Configs
 may share a root (Fig. 7's 10-demo runs are Fig. 4's); one sweep runs in a root at a time.
 Several configs make one queue, in the order given (a run dir two configs name runs once, as the
 first names it), so a core that the first config's last runs leave free starts the next's.
@@ -45,6 +47,13 @@ def epochs_done(run_dir):
             return sum(1 for _ in csv.DictReader(f))
     except OSError:
         return 0
+
+
+def collected_dir(args, method, run_dir):
+    """Where experiments/collect_results.sh puts a run dir's results: <results>/<method>/<name>,
+    <name> being the run dir's name without its method."""
+    name = os.path.basename(run_dir).replace(f"-{method}-", "-", 1)
+    return os.path.join(args.results, method, name)
 
 
 def as_flags(keys):
@@ -115,6 +124,9 @@ def training_jobs(cfg, args, queued):
         if epochs_done(run_dir) >= epochs:
             say(f"done     {run_dir}")
             continue
+        if epochs_done(collected_dir(args, method, run_dir)) >= epochs:
+            say(f"done     {run_dir} (collected in {collected_dir(args, method, run_dir)})")
+            continue
         if os.path.exists(os.path.join(run_dir, "config.json")):
             cmd = [args.cfgail, "train", "--resume", run_dir]
         else:
@@ -165,6 +177,11 @@ def main():
                         help="figure config JSON; several make one queue, in order")
     parser.add_argument("--jobs", type=int, default=2, help="training processes at once")
     parser.add_argument("--cfgail", default="build/apps/cfgail/cfgail", help="the cfgail binary")
+    parser.add_argument("--results", default="results",
+                        help="collected results; a run with all its epochs there counts as finished")
+    parser.add_argument("--max-runs", type=int, metavar="N",
+                        help="train only the first N unfinished runs of the queue, then stop (so "
+                             "that a session of known length ends with no run cut short)")
     parser.add_argument("--dry-run", action="store_true", help="print the commands only")
     parser.add_argument("--status", action="store_true",
                         help="print each run's finished epochs and the totals; start nothing")
@@ -172,6 +189,8 @@ def main():
     configs = [load_config(path) for path in args.configs]
     if args.jobs < 1:
         sys.exit("sweep: --jobs must be positive")
+    if args.max_runs is not None and args.max_runs < 1:
+        sys.exit("sweep: --max-runs must be positive")
     if args.status:
         print_status(configs, args)
         return
@@ -186,6 +205,7 @@ def main():
     for cfg in configs:
         record_demos(cfg, args)
     jobs, _ = queue(configs, args)
+    jobs = jobs[:args.max_runs]
     # each run's end as "[k/n] finished <run dir> after <minutes> min", with the time the rest
     # would take at the mean minutes per epoch of the epochs trained so far (a resumed run trains
     # only its missing epochs)

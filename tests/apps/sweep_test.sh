@@ -41,6 +41,21 @@ grep -q '^   0/2 epochs runs/tiny/FetchReach-goalgail-2demos-s1$' status.txt &&
   grep -q '^\[1/1\] finished runs/tiny/FetchReach-goalgail-2demos-s1 ' third.txt &&
   [ -f runs/tiny/demos/FetchReach-2-s1/data/main_data.hdf5 ] ||
   { echo "two configs as one queue:"; cat third.txt; exit 1; }
+# a run collected into results/ with all its epochs counts as finished, its run dir gone (a fresh
+# clone has results/ but no runs/)
+"$src/experiments/collect_run.sh" runs/tiny/FetchReach-goalgail-2demos-s1 results/goalgail/FetchReach-2demos-s1 > /dev/null
+rm -rf runs/tiny/FetchReach-goalgail-2demos-s1
+"$python" "$src/experiments/sweep.py" "$src/experiments/tiny_sweep.json" more.json --status > collected.txt
+grep -q '^done     runs/tiny/FetchReach-goalgail-2demos-s1 (collected in results/goalgail/FetchReach-2demos-s1)$' collected.txt &&
+  [ "$(tail -n 1 collected.txt)" = "5 of 5 runs done, 0 epochs to go" ] ||
+  { echo "a collected run:"; cat collected.txt; exit 1; }
+# --max-runs N trains the queue's first N unfinished runs only (here of two new seeds)
+"$python" -c 'import json; cfg = json.load(open("more.json")); cfg.update(seeds=[2, 3])
+json.dump(cfg, open("later.json", "w"))'
+"$python" "$src/experiments/sweep.py" later.json --cfgail "$cfgail" --max-runs 1 --dry-run > first-only.txt
+[ "$(grep -c "^$cfgail train " first-only.txt)" -eq 1 ] &&
+  grep -q "^$cfgail train .* --run runs/tiny/FetchReach-goalgail-2demos-s2 " first-only.txt ||
+  { echo "--max-runs 1:"; cat first-only.txt; exit 1; }
 # a cfgail binary that is not there is a clear error, before anything starts
 if "$python" "$src/experiments/sweep.py" "$src/experiments/tiny_sweep.json" --cfgail ./no-cfgail \
     > missing.txt 2>&1 || ! grep -q "^sweep: --cfgail ./no-cfgail: not an executable file" missing.txt; then
@@ -54,4 +69,5 @@ sys.exit(0 if r.returncode != 0 and "another sweep is running" in r.stderr else 
   "$python" "$src/experiments/sweep.py" "$src/experiments/tiny_sweep.json" --cfgail "$cfgail" \
   || { echo "a second sweep in the same root was not refused"; exit 1; }
 echo "sweep: 4 runs (2 methods x 2 variants), demos shared, variant keys set, finished runs skipped;"
-echo "       two configs as one queue (the shared run once, the new one run); --status counts them"
+echo "       two configs as one queue (the shared run once, the new one run); --status counts them;"
+echo "       a run collected into results/ counts as finished; --max-runs stops the queue early"
