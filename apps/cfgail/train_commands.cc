@@ -92,7 +92,8 @@ void AddTrainCommand(CLI::App& app, const std::string& command_line) {
     if (!args->resume.empty()) {
       run_dir = args->resume;
       trainer = train::Trainer::Resume(run_dir, cmd->count("--epochs") ? args->epochs : 0);
-      trainer->RecordResume(command_line);
+      const std::string warning = trainer->RecordResume(command_line);
+      if (!warning.empty()) std::fprintf(stderr, "cfgail train: warning: %s\n", warning.c_str());
       std::fprintf(stderr, "resuming %s at epoch %d of %d\n", run_dir.c_str(),
                    trainer->EpochsDone(), trainer->Config().epochs);
     } else {

@@ -54,7 +54,7 @@ TEST_P(ResumeTest, StopAndResumeGivesTheSameRun) {
   {
     auto trainer = Trainer::Resume(resumed);
     EXPECT_EQ(trainer->EpochsDone(), 2);
-    trainer->RecordResume("resume call");
+    EXPECT_EQ(trainer->RecordResume("resume call"), "");  // the same BLAS core: no warning
     trainer->Train(0, true);
     EXPECT_EQ(trainer->EpochsDone(), 3);
   }
@@ -146,12 +146,34 @@ TEST_P(ResumeTest, StopAndResumeGivesTheSameRun) {
   ASSERT_EQ(run["resumes"].size(), 1u);
   EXPECT_EQ(run["resumes"][0]["from_epoch"], 2);
   EXPECT_EQ(run["resumes"][0]["command"], "resume call");
+  EXPECT_FALSE(run["blas_core"].get<std::string>().empty());
+  EXPECT_EQ(run["resumes"][0]["blas_core"], run["blas_core"]);
   EXPECT_NE(std::string(BuildCommit()), "");
   if (method != "her") {
     EXPECT_TRUE(fs::exists(straight / "demos" / "data" / "main_data.hdf5"));
     EXPECT_TRUE(fs::exists(straight / "rewards" / "epoch_3.csv"));
     EXPECT_TRUE(fs::exists(straight / "rewards" / "trajectories_epoch_3.csv"));
   }
+}
+
+// A resume on another OpenBLAS core than the run last trained on says so (its floats differ), once:
+// the resume records the new core; runs from before run.json named a core resume silently.
+TEST(ResumeBlasCoreTest, AnotherCoreIsWarnedOfOnce) {
+  const fs::path dir = FreshDir("blas_core");
+  Trainer::Create(TinyConfig("her"), dir)->Train(1, true);
+  Json run = ReadJsonFile(dir / "run.json");
+  const std::string core = run["blas_core"];
+  run["blas_core"] = "OtherCore";
+  WriteJsonFile(dir / "run.json", run);
+  const std::string warning = Trainer::Resume(dir)->RecordResume("on another core");
+  EXPECT_NE(warning.find("trained on OpenBLAS core OtherCore, this process uses " + core),
+            std::string::npos) << warning;
+  EXPECT_NE(warning.find("OPENBLAS_CORETYPE=OtherCore"), std::string::npos) << warning;
+  EXPECT_EQ(ReadJsonFile(dir / "run.json")["resumes"][0]["blas_core"], core);
+  EXPECT_EQ(Trainer::Resume(dir)->RecordResume("on this core again"), "");
+  // a run.json without cores (an older run)
+  WriteJsonFile(dir / "run.json", Json{{"commit", "old"}, {"command", "old"}});
+  EXPECT_EQ(Trainer::Resume(dir)->RecordResume("old run"), "");
 }
 
 INSTANTIATE_TEST_SUITE_P(Methods, ResumeTest, ::testing::Values("her", "goalgail", "cf-goalgail",

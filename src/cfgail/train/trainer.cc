@@ -16,6 +16,7 @@
 #include "cfgail/data/minari_dataset.h"
 #include "cfgail/env/goal_env.h"
 #include "cfgail/expert/policy.h"
+#include "cfgail/nn/blas.h"
 #include "cfgail/nn/mlp.h"
 #include "cfgail/rl/replay_buffer.h"
 #include "cfgail/train/agent.h"
@@ -322,7 +323,9 @@ std::unique_ptr<Trainer> Trainer::Create(const TrainConfig& config, const fs::pa
       impl->agent->PretrainScm(*impl->expert_buffer);
     }
     WriteJsonFile(run_dir / "config.json", impl->config.ToJson());
-    WriteJsonFile(run_dir / "run.json", Json{{"commit", BuildCommit()}, {"command", command}});
+    WriteJsonFile(run_dir / "run.json", Json{{"commit", BuildCommit()},
+                                             {"command", command},
+                                             {"blas_core", nn::BlasCore()}});
     impl->SaveCheckpoint();
     WriteCsv(run_dir / "progress.csv", ProgressColumns(), {});
   } catch (...) {
@@ -352,13 +355,25 @@ std::unique_ptr<Trainer> Trainer::Resume(const fs::path& run_dir, int epochs) {
   return std::unique_ptr<Trainer>(new Trainer(std::move(impl)));
 }
 
-void Trainer::RecordResume(const std::string& command) {
-  // run.json keeps the first call's commit and command; each resume appends its own
+std::string Trainer::RecordResume(const std::string& command) {
+  // run.json keeps the first call's commit, command and BLAS core; each resume appends its own
   const fs::path path = impl_->run_dir / "run.json";
   Json run = fs::exists(path) ? ReadJsonFile(path) : Json::object();
-  run["resumes"].push_back(
-      Json{{"commit", BuildCommit()}, {"command", command}, {"from_epoch", impl_->epoch}});
+  // the core the run last trained on: the last resume's, else the first call's (none in runs
+  // from before run.json recorded it)
+  const Json& last = run.contains("resumes") && !run["resumes"].empty() ? run["resumes"].back() : run;
+  const std::string before = last.value("blas_core", "");
+  const std::string now = nn::BlasCore();
+  run["resumes"].push_back(Json{{"commit", BuildCommit()},
+                                {"command", command},
+                                {"from_epoch", impl_->epoch},
+                                {"blas_core", now}});
   WriteJsonFile(path, run);
+  if (before.empty() || before == now) return "";
+  return path.string() + ": the run trained on OpenBLAS core " + before + ", this process uses " +
+         now + ", so from epoch " + std::to_string(impl_->epoch) +
+         " it will not match an uninterrupted run bit for bit (OPENBLAS_CORETYPE=" + before +
+         " picks that core where the CPU has its instructions)";
 }
 
 void Trainer::Train(int stop_after, bool quiet) {

@@ -1,7 +1,8 @@
 // Trainer: Algorithm 1 end to end for every method (her, goalgail, cf-goalgail) over a run
-// directory: config.json (resolved), run.json (commit, command), demos/ (the demonstrations used,
-// Minari layout), progress.csv (one row per epoch), rewards/ (D samples and per-step D along
-// trajectories), checkpoint/ (written atomically every epoch; Resume continues from it).
+// directory: config.json (resolved), run.json (commit, command, BLAS core), demos/ (the
+// demonstrations used, Minari layout), progress.csv (one row per epoch), rewards/ (D samples and
+// per-step D along trajectories), checkpoint/ (written atomically every epoch; Resume continues
+// from it).
 #pragma once
 
 #include <filesystem>
@@ -28,8 +29,10 @@ class Trainer {
   // With epochs > 0 the run's budget becomes `epochs` (at least the epochs done), written back to
   // config.json: a finished run can be extended.
   static std::unique_ptr<Trainer> Resume(const std::filesystem::path& run_dir, int epochs = 0);
-  // Appends {commit, command, from_epoch} of a resumed training call to run.json's "resumes".
-  void RecordResume(const std::string& command);
+  // Appends {commit, command, from_epoch, blas_core} of a resumed training call to run.json's
+  // "resumes". Returns a warning when the run last trained on another OpenBLAS core
+  // (nn::BlasCore: its float results differ), else "".
+  std::string RecordResume(const std::string& command);
   ~Trainer();
 
   // Trains until the config's epochs are done; with stop_after > 0, stops after that many epochs
