@@ -18,7 +18,8 @@ Json BenchEnv(const BenchOptions& options);
 
 // Updates/s per method at batch 256 on one thread and the time split of one update
 // (sampling, critic, actor, targets, ...); batch-1 actor inference time.
-// JSON: {"methods": {name: {"updates_per_s", "split_ms": {...}}}, "act_one_us": ...}
+// JSON: {"methods": {name: {"updates_per_s", "split_ms": {...}}}, "act_one_us": ...,
+// "blas_core": the OpenBLAS kernels the products ran on (nn::BlasCore)}
 Json BenchUpdate(const BenchOptions& options);
 
 }  // namespace cfgail::bench

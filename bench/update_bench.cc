@@ -12,6 +12,7 @@
 
 #include "bench/bench.h"
 #include "cfgail/core/rng.h"
+#include "cfgail/nn/blas.h"
 #include "cfgail/nn/mlp.h"
 #include "cfgail/nn/normaliser.h"
 #include "cfgail/rl/ddpg.h"
@@ -269,7 +270,10 @@ Json BenchUpdate(const BenchOptions& options) {
   const auto input = torch::full({1, kObs + kGoal}, 0.1f);
   torch::InferenceMode inference;
   const double act_torch_us = MedianCallUs([&] { agent.Act(input); }, options.repeats, 2000);
-  return Json{{"methods", methods}, {"act_one_us", act_one_us}, {"act_torch_us", act_torch_us}};
+  return Json{{"methods", methods},
+              {"act_one_us", act_one_us},
+              {"act_torch_us", act_torch_us},
+              {"blas_core", nn::BlasCore()}};
 }
 
 }  // namespace cfgail::bench

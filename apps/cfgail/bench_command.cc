@@ -18,6 +18,7 @@ void PrintEnvTable(const Json& j) {
 }
 
 void PrintUpdateTable(const Json& j) {
+  std::printf("OpenBLAS core: %s\n", j.at("blas_core").get<std::string>().c_str());
   std::printf("%-22s %12s   %s\n", "method", "updates/s", "time split (ms per update)");
   for (const auto& [method, row] : j.at("methods").items()) {
     std::string split;

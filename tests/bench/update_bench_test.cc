@@ -29,6 +29,7 @@ TEST(UpdateBenchTest, HerRowHasRatesAndSplit) {
   EXPECT_NEAR(gflop, 0.7059, 1e-4);
   EXPECT_GT(result.at("act_one_us").get<double>(), 0.0);
   EXPECT_GT(result.at("act_torch_us").get<double>(), 0.0);
+  EXPECT_FALSE(result.at("blas_core").get<std::string>().empty());
 }
 
 }  // namespace
