@@ -2,7 +2,7 @@
 """Runs every training run of a figure config, `jobs` processes at a time, resumably.
 
     sweep.py experiments/fig4.json [more configs...] [--jobs 2] [--cfgail build/apps/cfgail/cfgail]
-             [--dry-run | --status]
+             [--results results] [--max-runs N] [--dry-run | --status]
 
 A config lists "tasks", "methods", "num_demos" (counts), "seeds", "epochs", an optional "set"
 ({key: value} passed as --set key=value to every run), optional "variants" ({name: {key: value}}:
@@ -11,9 +11,10 @@ plain run dir) and "root" (where run dirs go). Each
 (task, count, seed) gets its demos recorded once under <root>/demos/ and shared by all methods,
 so both methods see the same demonstrations. A finished run is skipped, an interrupted one is
 resumed from its checkpoint, so the sweep can be stopped and started again at any time. A run
-collected into results/<method>/<name> (experiments/collect_results.sh) with all its epochs counts
-as finished too, so a fresh clone, which has no runs/, goes on where the committed results stop. Configs
-may share a root (Fig. 7's 10-demo runs are Fig. 4's); one sweep runs in a root at a time.
+collected into results/<method>/<name> (experiments/collect_results.sh) with all its epochs
+counts as finished too, so a fresh clone, which has no runs/, goes on where the committed results
+stop. Configs may share a root (Fig. 7's 10-demo runs are Fig. 4's); one sweep runs in a root at
+a time.
 Several configs make one queue, in the order given (a run dir two configs name runs once, as the
 first names it), so a core that the first config's last runs leave free starts the next's.
 """

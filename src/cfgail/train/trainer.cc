@@ -361,8 +361,8 @@ std::string Trainer::RecordResume(const std::string& command) {
   Json run = fs::exists(path) ? ReadJsonFile(path) : Json::object();
   // the core the run last trained on: the last resume's, else the first call's (none in runs
   // from before run.json recorded it)
-  const Json& last = run.contains("resumes") && !run["resumes"].empty() ? run["resumes"].back() : run;
-  const std::string before = last.value("blas_core", "");
+  const bool resumed = run.contains("resumes") && !run["resumes"].empty();
+  const std::string before = (resumed ? run["resumes"].back() : run).value("blas_core", "");
   const std::string now = nn::BlasCore();
   run["resumes"].push_back(Json{{"commit", BuildCommit()},
                                 {"command", command},
