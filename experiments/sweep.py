@@ -52,7 +52,7 @@ def epochs_done(run_dir):
 
 def collected_dir(args, method, run_dir):
     """Where experiments/collect_results.sh puts a run dir's results: <results>/<method>/<name>,
-    <name> being the run dir's name without its method."""
+    <name> being the run dir's name without its method (the script's ${name/-$method-/-})."""
     name = os.path.basename(run_dir).replace(f"-{method}-", "-", 1)
     return os.path.join(args.results, method, name)
 
@@ -125,8 +125,9 @@ def training_jobs(cfg, args, queued):
         if epochs_done(run_dir) >= epochs:
             say(f"done     {run_dir}")
             continue
-        if epochs_done(collected_dir(args, method, run_dir)) >= epochs:
-            say(f"done     {run_dir} (collected in {collected_dir(args, method, run_dir)})")
+        collected = collected_dir(args, method, run_dir)
+        if epochs_done(collected) >= epochs:
+            say(f"done     {run_dir} (collected in {collected})")
             continue
         if os.path.exists(os.path.join(run_dir, "config.json")):
             cmd = [args.cfgail, "train", "--resume", run_dir]
