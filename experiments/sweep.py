@@ -13,7 +13,8 @@ so both methods see the same demonstrations. A finished run is skipped, an inter
 resumed from its checkpoint, so the sweep can be stopped and started again at any time. A run
 collected into results/<method>/<name> (experiments/collect_results.sh) with all its epochs
 counts as finished too, so a fresh clone, which has no runs/, goes on where the committed results
-stop. Configs may share a root (Fig. 7's 10-demo runs are Fig. 4's); one sweep runs in a root at
+stop; unless its run.json names a "-dirty" commit (trained from an uncommitted tree): such a run
+is trained again. Configs may share a root (Fig. 7's 10-demo runs are Fig. 4's); one sweep runs in a root at
 a time.
 Several configs make one queue, in the order given (a run dir two configs name runs once, as the
 first names it), so a core that the first config's last runs leave free starts the next's.
@@ -55,6 +56,17 @@ def collected_dir(args, method, run_dir):
     <name> being the run dir's name without its method (the script's ${name/-$method-/-})."""
     name = os.path.basename(run_dir).replace(f"-{method}-", "-", 1)
     return os.path.join(args.results, method, name)
+
+
+def trained_clean(run_dir):
+    """Whether run.json says the run trained from a committed tree: a commit ending in "-dirty"
+    (or no run.json) means its binary cannot be named, so the sweep trains it again."""
+    try:
+        with open(os.path.join(run_dir, "run.json")) as f:
+            commit = json.load(f).get("commit", "")
+    except (OSError, ValueError):
+        return False
+    return bool(commit) and not commit.endswith("-dirty")
 
 
 def as_flags(keys):
@@ -127,8 +139,10 @@ def training_jobs(cfg, args, queued):
             continue
         collected = collected_dir(args, method, run_dir)
         if epochs_done(collected) >= epochs:
-            say(f"done     {run_dir} (collected in {collected})")
-            continue
+            if trained_clean(collected):
+                say(f"done     {run_dir} (collected in {collected})")
+                continue
+            say(f"retrain  {run_dir} ({collected} trained from an uncommitted tree)")
         if os.path.exists(os.path.join(run_dir, "config.json")):
             cmd = [args.cfgail, "train", "--resume", run_dir]
         else:
