@@ -5,10 +5,9 @@
 
 Every folder under RESULTS_DIR (default results/) with a config.json and a progress.csv is a run.
 Runs are grouped by their resolved config: task, number of demos, and a label made of the method
-and the variant keys (VARIANT_KEYS: sigma and source of the counterfactuals, policy input,
-reward, episodes and updates per cycle, batch size, bf16 matmuls, D's relabelling share and
-mismatched negatives) that differ from their defaults. It writes, per task, into FIGURES_DIR
-(default RESULTS_DIR/figures), each PNG with a CSV of what it plots:
+and the config keys (dotted where nested; scm.cf_* read as cf_*) in which a run differs from the
+value most of its method's runs hold, e.g. 'cf-goalgail cf_sigma=0.1'. It writes, per task,
+into FIGURES_DIR (default RESULTS_DIR/figures), each PNG with a CSV of what it plots:
   fig4_<task>.png      test success against env steps, the 10-demo groups (paper Fig. 4)
   fig5_<task>.png      distributions of D on expert, policy and counterfactual data (Fig. 5)
   fig6_<task>.png      D per timestep along an expert, a successful and a failed episode (Fig. 6),

@@ -5,7 +5,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from figlib.runs import IMITATION, curve_groups, label_method, ordered  # noqa: E402
+from figlib.runs import IMITATION, curve_groups, ordered  # noqa: E402
 from plot_curves import plot_groups, read_progress, save_figure  # noqa: E402
 
 
@@ -41,7 +41,7 @@ def figure_cf_quality(task, by_demos, out):
 def figure_ablation(task, by_demos, out):
     """Variants of the imitation methods beside their defaults, 10 demos."""
     labels = by_demos.get(10, {})
-    variants = [l for l in labels if " " in l and label_method(l) in IMITATION]
+    variants = [l for l in labels if l.diffs and l.method in IMITATION]
     if not variants:
         return False
     groups = [(l, labels[l]) for l in ordered(labels) if l in variants or l in IMITATION]

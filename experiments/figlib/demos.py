@@ -18,7 +18,7 @@ def figure_7(task, by_demos, out):
     counts = sorted(c for c in by_demos if c > 0)
     if len(counts) < 2:
         return False
-    labels = ordered({l for c in counts for l in by_demos[c] if " " not in l})
+    labels = ordered({l for c in counts for l in by_demos[c] if not l.diffs})
     runs = [r for c in counts for l in labels for r in by_demos[c].get(l, [])]
     last = {r: read_progress(r)[-1] for r in runs}
     evaluated = {r: eval_success(r, int(last[r]["epoch"])) for r in runs}

@@ -6,7 +6,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from figlib.runs import IMITATION, evaluation_csv, label_method, ordered  # noqa: E402
+from figlib.runs import IMITATION, evaluation_csv, ordered  # noqa: E402
 from figlib.stats import bin_names, bins, mean_std, mean_std_cell, nan_mean_std  # noqa: E402
 from plot_curves import save_figure  # noqa: E402
 
@@ -37,7 +37,7 @@ def probe_groups(by_demos, count):
     included (their D differs), whose runs all have a goal probe, for each of PROBE_MEASURES."""
     groups = []
     labels = by_demos.get(count, {})
-    for label in ordered(l for l in labels if label_method(l) in IMITATION):
+    for label in ordered(l for l in labels if l.method in IMITATION):
         # eval_goal_probe: D along each demo with its own goal (goal_episode -1) and with each
         # evaluation episode's goal in its place
         probes = [evaluation_csv(r, "eval_goal_probe") for r in labels[label]]

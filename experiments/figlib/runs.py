@@ -7,21 +7,8 @@ import gzip
 import json
 import os
 
-# config keys that make a run a variant, with their defaults (train/config.h) and the methods
-# they apply to; a run differing in one is labelled by it, e.g. 'cf-goalgail sigma=0.1'
+# the methods that learn from demos, and the order of methods in tables and legends
 IMITATION = ["goalgail", "cf-goalgail"]
-VARIANT_KEYS = {
-    "cf_sigma": ("sigma", 0.05, ["cf-goalgail"]),
-    "cf_source": ("source", "policy", ["cf-goalgail"]),
-    "policy_input": ("policy_input", "state-goal-motivator", ["cf-goalgail"]),
-    "reward": ("reward", "log-d", IMITATION),
-    "episodes_per_cycle": ("episodes_per_cycle", 2, IMITATION + ["her"]),
-    "updates_per_cycle": ("updates_per_cycle", 40, IMITATION + ["her"]),
-    "batch_size": ("batch_size", 256, IMITATION + ["her"]),
-    "ddpg.bf16_matmul": ("bf16", False, IMITATION + ["her"]),
-    "discriminator.relabel_p": ("d_relabel", 0.8, IMITATION),
-    "discriminator.mismatch_p": ("d_mismatch", 0.0, IMITATION),
-}
 METHOD_ORDER = ["goalgail", "cf-goalgail", "her"]
 
 
@@ -35,60 +22,102 @@ def find_runs(root, skip):
     return runs
 
 
-def config_value(config, dotted):
-    """The value of a dotted key ('ddpg.bf16_matmul') in a nested config, None when absent."""
-    for part in dotted.split("."):
-        if not isinstance(config, dict) or part not in config:
-            return None
-        config = config[part]
-    return config
+@functools.lru_cache(maxsize=None)
+def read_config(run):
+    """The run's config.json; read once per run."""
+    with open(os.path.join(run, "config.json")) as f:
+        return json.load(f)
+
+
+def flat_config(config, prefix=""):
+    """A nested config as {dotted key: value in JSON} ('ddpg.bf16_matmul': 'false'); scm.cf_*,
+    where newer runs keep the counterfactual keys, reads as the top-level cf_* of older ones."""
+    flat = {}
+    for key, value in config.items():
+        dotted = prefix + key
+        if isinstance(value, dict):
+            flat.update(flat_config(value, dotted + "."))
+        else:
+            flat[dotted[len("scm."):] if dotted.startswith("scm.cf_") else dotted] = \
+                json.dumps(value)
+    return flat
 
 
 def seed_order(runs):
     """The runs sorted by their config's seed (then name), so 'the first run' is the lowest seed."""
-    def key(run):
-        with open(os.path.join(run, "config.json")) as f:
-            return (json.load(f).get("seed", 0), run)
-    return sorted(runs, key=key)
+    return sorted(runs, key=lambda run: (read_config(run).get("seed", 0), run))
 
 
-def run_label(config):
-    """The method plus the variant keys that differ from their defaults."""
-    parts = [config["method"]]
-    for key, (name, default, methods) in VARIANT_KEYS.items():
-        value = config_value(config, key)
-        if config["method"] in methods and value is not None and value != default:
-            parts.append(f"{name}={json.dumps(value).strip(chr(34))}")
-    return " ".join(parts)
+class Label(str):
+    """A group's name, the method and the config keys in which its runs differ from the method's
+    usual runs ('cf-goalgail cf_sigma=0.1'); keeps both as .method and .diffs ({key: JSON})."""
+
+    def __new__(cls, method, diffs):
+        text = " ".join([method] + [f"{k}={v.strip(chr(34))}" for k, v in sorted(diffs.items())])
+        label = super().__new__(cls, text)
+        label.method, label.diffs = method, diffs
+        return label
+
+
+# config keys that place a run rather than make it a variant: the groups' other dimensions
+# (task, method, number of demos), its seed and its demos folder
+PLACE_KEYS = {"env", "method", "num_demos", "seed", "demos"}
+
+
+def most(values, count):
+    """The values with the highest count(value)."""
+    top = max(map(count, values))
+    return [v for v in values if count(v) == top]
+
+
+def usual_values(configs):
+    """{method: {key: JSON value}} of flat configs: per key, the value most of the method's runs
+    that have the key hold; a tie goes to the tied value most runs of all methods hold, and a key
+    still tied has no usual value (it labels no run)."""
+    everywhere = collections.Counter((k, v) for c in configs for k, v in c.items())
+    usual = {}
+    for method in {c["method"] for c in configs}:
+        counts = collections.Counter((k, v) for c in configs if c["method"] == method
+                                     for k, v in c.items() if k not in PLACE_KEYS)
+        values = collections.defaultdict(list)
+        for key, value in counts:
+            values[key].append(value)
+        usual[method] = {}
+        for key, held in values.items():
+            # the values most of the method's runs hold; of those, the ones most runs hold
+            held = most(held, lambda v: counts[key, v])
+            held = most(held, lambda v: everywhere[key, v])
+            if len(held) == 1:
+                usual[method][key] = held[0]
+    return usual
 
 
 def group_runs(runs):
-    """{task: {num_demos: {label: [run, ...]}}} from each run's config.json."""
+    """{task: {num_demos: {Label: [run, ...]}}} from each run's config.json, labelled by the keys
+    in which it differs from the usual values of its method's runs (usual_values)."""
+    configs = {run: flat_config(read_config(run)) for run in runs}
+    usual = usual_values(list(configs.values()))
     groups = collections.defaultdict(lambda: collections.defaultdict(dict))
-    for run in runs:
-        with open(os.path.join(run, "config.json")) as f:
-            config = json.load(f)
-        demos = 0 if config["method"] == "her" else config["num_demos"]
-        groups[config["env"]][demos].setdefault(run_label(config), []).append(run)
+    for run, config in configs.items():
+        method = json.loads(config["method"])
+        reference = usual[config["method"]]
+        label = Label(method, {k: v for k, v in config.items()
+                               if k in reference and v != reference[k]})
+        demos = 0 if method == "her" else read_config(run)["num_demos"]
+        groups[read_config(run)["env"]][demos].setdefault(label, []).append(run)
     return groups
-
-
-def label_method(label):
-    """The method a group label starts with ("cf-goalgail sigma=0.1" -> "cf-goalgail")."""
-    return label.split(" ")[0]
 
 
 def ordered(labels):
     """Labels with the base methods first (goalgail first: p-values are against it)."""
     def key(label):
-        method = label_method(label)
-        return (METHOD_ORDER.index(method) if method in METHOD_ORDER else 99, label)
+        return (METHOD_ORDER.index(label.method) if label.method in METHOD_ORDER else 99, label)
     return sorted(labels, key=key)
 
 
 def curve_groups(by_demos, count):
     """[(label, runs)] of the base methods at `count` demos, her (no demos) added."""
-    base = [(l, r) for l, r in by_demos.get(count, {}).items() if " " not in l]
+    base = [(l, r) for l, r in by_demos.get(count, {}).items() if not l.diffs]
     base += [(l, r) for l, r in by_demos.get(0, {}).items()]
     return [(l, dict(base)[l]) for l in ordered(dict(base))]
 

@@ -31,11 +31,11 @@ grep -q "^A,2000,0.5,0.1" "$work/c1.csv"
 
 # figures.py: a results tree of FetchPush runs (goalgail, cf-goalgail, a sigma variant, her, and
 # 5-demo runs for Fig. 7) with reward samples, trajectories and evaluations
-run() {  # dir, method, num_demos, cf_sigma, final success, eval success
+run() {  # dir, method, num_demos, seed, final success, eval success[, more config keys]
   local d="$work/results/$1"
   mkdir -p "$d/rewards"
-  echo "{\"env\": \"FetchPush\", \"method\": \"$2\", \"num_demos\": $3, \"cf_sigma\": $4," \
-       "\"cf_source\": \"policy\", \"reward\": \"log-d\"}" > "$d/config.json"
+  echo "{\"env\": \"FetchPush\", \"method\": \"$2\", \"num_demos\": $3, \"seed\": $4," \
+       "\"cf_source\": \"policy\", \"reward\": \"log-d\"${7:-, \"cf_sigma\": 0.05}}" > "$d/config.json"
   { echo "epoch,env_steps,wall_s,test/success_rate,cf/err_cf,cf/err_plain,cf/err_random"
     echo "1,1000,60,0.1,0.5,0.6,1.2"; echo "2,2000,120,$5,0.4,0.6,1.2"; } > "$d/progress.csv"
   echo "{\"epoch\": 2, \"episodes\": 100, \"success_rate\": $6}" > "$d/eval.json"
@@ -57,12 +57,15 @@ run() {  # dir, method, num_demos, cf_sigma, final success, eval success
     echo "0,-1,0,0.9,0.95"; echo "0,0,0.02,0.8,0.05"; echo "0,1,0.15,$5,0.05"; echo "0,2,0.4,0.1,0.05"
   } | gzip -n > "$d/eval_goal_probe.csv.gz"
 }
-run goalgail/push-s0 goalgail 10 0.05 0.4 0.40; run goalgail/push-s1 goalgail 10 0.05 0.6 0.50
-run cf-goalgail/push-s0 cf-goalgail 10 0.05 0.8 0.70; run cf-goalgail/push-s1 cf-goalgail 10 0.05 1.0 0.80
-run cf-goalgail/push-sigma0.1-s0 cf-goalgail 10 0.1 0.5 0.50
-run her/push-s0 her 10 0.05 0.2 0.10
-run goalgail/push-d5-s0 goalgail 5 0.05 0.3 0.30
-run cf-goalgail/push-d5-s0 cf-goalgail 5 0.05 0.5 0.50
+run goalgail/push-s0 goalgail 10 0 0.4 0.40; run goalgail/push-s1 goalgail 10 1 0.6 0.50
+run cf-goalgail/push-s0 cf-goalgail 10 0 0.8 0.70; run cf-goalgail/push-s1 cf-goalgail 10 1 1.0 0.80
+# a variant: runs are labelled by the config keys in which they differ from most runs of their
+# method, a key nested as newer runs write it (scm.cf_sigma) being the same as the top-level one
+run cf-goalgail/push-sigma0.1-s0 cf-goalgail 10 0 0.5 0.50 ', "cf_sigma": 0.1'
+run cf-goalgail/push-sigma0.1-s1 cf-goalgail 10 1 0.5 0.50 ', "scm": {"cf_sigma": 0.1}'
+run her/push-s0 her 10 0 0.2 0.10
+run goalgail/push-d5-s0 goalgail 5 0 0.3 0.30
+run cf-goalgail/push-d5-s0 cf-goalgail 5 0 0.5 0.50
 # refits of D (`cfgail refit-d`): two 10-demo goalgail ones with relabel_p 0 (own goal 0.9, the
 # goal 0.4 away 0.1 and 0.3: falls 0.8 and 0.6), written before D had mismatch_p (so 0), and one
 # of a 5-demo run's with mismatch_p 0.5, probing 2 demos
@@ -89,7 +92,7 @@ cat "$summary"
 grep -q "^## FetchPush, 10 demos" "$summary"
 grep -q "| goalgail | 2 | 2 | 0.50 +- 0.10 | 0.30 +- 0.05 | 2,000 | never | 2 min | 0.1 h | - | 0.45 +- 0.05 (100 ep.) | - |" "$summary"
 grep -q "| cf-goalgail | 2 | 2 | 0.90 +- 0.10 | 0.50 +- 0.05 | 2,000 | 2,000 | 2 min | 0.1 h | 0.106 | 0.75 +- 0.05 (100 ep.) | 0.051 |" "$summary"
-grep -q "| cf-goalgail sigma=0.1 | 1 |" "$summary"
+grep -q "| cf-goalgail cf_sigma=0.1 | 2 |" "$summary"
 grep -q "| her | 1 |" "$summary"
 grep -q "^## FetchPush, 5 demos" "$summary"
 for f in fig4_push fig5_push fig6_push fig7_push cf_quality_push ablation_push; do
