@@ -1,6 +1,9 @@
 """Fig. 5: the distributions of D on expert, policy and counterfactual samples (the runs'
-rewards/ files)."""
+rewards/samples.csv.gz)."""
 import collections
+import csv
+import functools
+import gzip
 import os
 
 import matplotlib
@@ -9,17 +12,29 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from figlib.runs import IMITATION, curve_groups, read_csv  # noqa: E402
+from figlib.runs import IMITATION, curve_groups  # noqa: E402
 from plot_curves import save_figure  # noqa: E402
 
 
+@functools.lru_cache(maxsize=None)
+def reward_samples(run):
+    """{epoch: {source: [d, ...]}} of the run's rewards/samples.csv.gz (epoch,source,d: D on the
+    expert, policy and counterfactual samples of each epoch), {} without one; read once per
+    run."""
+    samples = collections.defaultdict(lambda: collections.defaultdict(list))
+    path = os.path.join(run, "rewards", "samples.csv.gz")
+    if os.path.exists(path):
+        with gzip.open(path, "rt", newline="") as f:
+            rows = csv.reader(f)
+            next(rows)
+            for epoch, source, d in rows:
+                samples[int(epoch)][source].append(float(d))
+    return {epoch: dict(by_source) for epoch, by_source in samples.items()}
+
+
 def reward_epochs(runs):
-    """Epochs with D samples (rewards/epoch_<k>.csv) in every run, sorted."""
-    sets = []
-    for run in runs:
-        folder = os.path.join(run, "rewards")
-        names = os.listdir(folder) if os.path.isdir(folder) else []
-        sets.append({int(n[6:-4]) for n in names if n.startswith("epoch_") and n.endswith(".csv")})
+    """Epochs with D samples in every run, sorted."""
+    sets = [set(reward_samples(run)) for run in runs]
     return sorted(set.intersection(*sets)) if sets else []
 
 
@@ -44,8 +59,8 @@ def figure_5(task, by_demos, out):
         for j, epoch in enumerate(epochs):
             samples = collections.defaultdict(list)
             for run in runs:
-                for row in read_csv(os.path.join(run, "rewards", f"epoch_{epoch}.csv")):
-                    samples[row["source"]].append(float(row["d"]))
+                for source, ds in reward_samples(run)[epoch].items():
+                    samples[source] += ds
             ax = axes[i][j]
             for source in ("expert", "policy", "counterfactual"):
                 if not samples.get(source):

@@ -29,6 +29,24 @@ echo "$table" | grep -q "| B | 2 | 3 | 0.30 +- 0.10 | 0.13 +- 0.07 | never | nev
 cmp "$work/c1.png" "$work/c2.png"
 grep -q "^A,2000,0.5,0.1" "$work/c1.csv"
 
+# collect_run.sh: a run's per-epoch D samples packed into rewards/samples.csv.gz (epochs in
+# numeric order, gzip without a timestamp), no curve.png; a collected run collects unchanged
+raw="$work/raw-run"
+mkdir -p "$raw/rewards"
+echo '{"method": "goalgail"}' > "$raw/config.json"
+printf 'epoch\n1\n' > "$raw/progress.csv"
+touch "$raw/curve.png"
+for e in 10 2; do printf 'source,d\nexpert,0.%s\npolicy,0.1\n' $e > "$raw/rewards/epoch_$e.csv"; done
+echo "kind,t,d" > "$raw/rewards/trajectories_epoch_2.csv"
+bash "$src/experiments/collect_run.sh" "$raw" "$work/collected"
+packed="$work/collected/rewards/samples.csv.gz"
+[ "$(gzip -dc "$packed")" = "$(printf 'epoch,source,d\n2,expert,0.2\n2,policy,0.1\n10,expert,0.10\n10,policy,0.1')" ]
+[ "$(od -An -tx1 -j4 -N4 "$packed" | tr -d ' ')" = 00000000 ]
+[ ! -e "$work/collected/curve.png" ]
+cmp "$raw/rewards/trajectories_epoch_2.csv" "$work/collected/rewards/trajectories_epoch_2.csv"
+bash "$src/experiments/collect_run.sh" "$work/collected" "$work/again"
+diff -r "$work/collected" "$work/again"
+
 # figures.py: a results tree of FetchPush runs (goalgail, cf-goalgail, a sigma variant, her, and
 # 5-demo runs for Fig. 7) with reward samples, trajectories and evaluations
 run() {  # dir, method, num_demos, seed, final success, eval success[, more config keys]
@@ -39,10 +57,11 @@ run() {  # dir, method, num_demos, seed, final success, eval success[, more conf
   { echo "epoch,env_steps,wall_s,test/success_rate,cf/err_cf,cf/err_plain,cf/err_random"
     echo "1,1000,60,0.1,0.5,0.6,1.2"; echo "2,2000,120,$5,0.4,0.6,1.2"; } > "$d/progress.csv"
   echo "{\"epoch\": 2, \"episodes\": 100, \"success_rate\": $6}" > "$d/eval.json"
-  for e in 1 2; do
-    { echo "source,d"; echo "expert,0.8"; echo "expert,0.9"; echo "policy,0.2"
-      echo "counterfactual,0.1"; } > "$d/rewards/epoch_$e.csv"
-  done
+  # D's samples of epochs 1 and 2
+  { echo "epoch,source,d"
+    for e in 1 2; do echo "$e,expert,0.8"; echo "$e,expert,0.9"; echo "$e,policy,0.2"
+      echo "$e,counterfactual,0.1"; done
+  } | gzip -n > "$d/rewards/samples.csv.gz"
   { echo "kind,t,d"; for t in 0 1 2; do echo "expert,$t,0.8"; echo "failure,$t,$5"; done
   } > "$d/rewards/trajectories_epoch_2.csv"
   # evaluation episodes, as collect_run.sh keeps them: D 0.2 along a successful one, D = final
@@ -99,6 +118,9 @@ for f in fig4_push fig5_push fig6_push fig7_push cf_quality_push ablation_push; 
   [ -s "$work/results/figures/$f.png" ] && [ -s "$work/results/figures/$f.csv" ] ||
     { echo "figures: $f.png/.csv missing" >&2; exit 1; }
 done
+# Fig. 5 from samples.csv.gz: goalgail's expert samples at epoch 2, 0.8 and 0.9 in both runs,
+# put half of the density in the bin of width 0.04 from 0.88: 0.5 / 0.04 = 12.5
+grep -q $'^goalgail,2,expert,0.88,12.5\r$' "$work/results/figures/fig5_push.csv"
 # Fig. 7 points, from the evaluations: goalgail 0.3 at 5 demos, 0.45 +- 0.05 at 10
 grep -q "^goalgail,5,0.3,0.0,1" "$work/results/figures/fig7_push.csv"
 grep -q "^goalgail,10,0.45,0.05,2" "$work/results/figures/fig7_push.csv"
