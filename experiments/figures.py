@@ -8,12 +8,14 @@ Runs are grouped by their resolved config: task, number of demos, and a label ma
 and the config keys (dotted where nested; scm.cf_* read as cf_*) in which a run differs from the
 value most of its method's runs hold, e.g. 'cf-goalgail cf_sigma=0.1'. It writes, per task,
 into FIGURES_DIR (default RESULTS_DIR/figures), each PNG with a CSV of what it plots:
-  fig4_<task>.png      test success against env steps, the 10-demo groups (paper Fig. 4)
+  fig4_<task>.png      test success against env steps, the 10-demo groups (paper Fig. 4), her in
+                       a panel of its own
   fig5_<task>.png      distributions of D on expert, policy and counterfactual data (Fig. 5)
   fig6_<task>.png      D per timestep along an expert, a successful and a failed episode (Fig. 6),
-                       of the first run, and as mean and std over all runs (over each run's
+                       of the first run, and as mean and sample std over all runs (over each run's
                        evaluation episodes when all have eval_rewards from `cfgail eval --rewards`)
-  fig7_<task>.png      final success against the number of demos, when several counts ran (Fig. 7)
+  fig7_<task>.png      final success against the number of demos, when several counts ran (Fig. 7),
+                       with the 10-demo runs trained on towards convergence as a point of their own
   cf_quality_<task>.png  |a' - expert(s, g')| of counterfactual actions, with and without abduction
   ablation_<task>.png  imitation variants (sigma, source, D's relabelling and mismatch) beside
                        the defaults, when they ran
@@ -22,18 +24,22 @@ into FIGURES_DIR (default RESULTS_DIR/figures), each PNG with a CSV of what it p
                        --rewards`)
   goal_probe_demos_<task>.png  the goal probe's fall (own goal minus the farthest goals)
                        against the number of demos, when several counts have a probe
-and SUMMARY.md (default RESULTS_DIR/SUMMARY.md) with one table per task and demo count, and one of
-D at the end of the evaluation episodes, successful and failed by how far from the goal they end,
-where the runs have eval_rewards, and one of the goal probe, where they have it; and per task one
-of the goal probe of D refitted on finished runs' buffers (folders with a refit.json from
-`cfgail refit-d`, e.g. results/refit-d/).
+  converge_<task>.png  test success of the 10-demo runs that differ from their method's usual
+                       runs in the number of epochs alone (trained on towards convergence)
+and SUMMARY.md (default RESULTS_DIR/SUMMARY.md) with one table per task and demo count, one of the
+paper's claims (Fig. 4-7 and the expert as counterfactual source: both sides' numbers, Welch's and
+the paired test by seed, the confidence interval of the difference, the smallest detectable
+difference, a verdict), one of D at the end of the evaluation episodes, successful and failed by
+how far from the goal they end, where the runs have eval_rewards, and one of the goal probe, where
+they have it; and per task one of the goal probe of D refitted on finished runs' buffers (folders
+with a refit.json from `cfgail refit-d`, e.g. results/refit-d/).
 Running it twice gives the same files.
 """
 import argparse
 import os
 import sys
 
-from figlib import curves, demos, episodes, probe, refits, rewards
+from figlib import claims, curves, demos, episodes, probe, refits, rewards
 from figlib.runs import find_runs, group_runs, ordered
 from summarise import summary_lines
 
@@ -41,7 +47,7 @@ from summarise import summary_lines
 FIGURES = [("fig4", curves.figure_4), ("fig5", rewards.figure_5), ("fig6", episodes.figure_6),
            ("fig7", demos.figure_7), ("cf_quality", curves.figure_cf_quality),
            ("ablation", curves.figure_ablation), ("goal_probe", probe.figure_goal_probe),
-           ("goal_probe_demos", probe.figure_goal_probe_demos)]
+           ("goal_probe_demos", probe.figure_goal_probe_demos), ("converge", curves.figure_converge)]
 
 
 def summary_tables(task, by_demos):
@@ -73,13 +79,15 @@ def main():
     os.makedirs(out_dir, exist_ok=True)
     summary = ["# Summary of the committed runs", "",
                f"Made by `experiments/figures.py {args.results}` from {len(runs)} run "
-               "directories. Final success: the last epoch's test episodes; evaluated success: "
-               "`cfgail eval` of the last checkpoint; p: Welch's t-test against the table's first "
-               "group; steps to 0.5 / 0.9: where the mean curve first reaches them.", ""]
+               "directories. Everywhere \"a +- s\" is the mean and the sample standard deviation "
+               "(ddof 1) over runs; a cell of one run gives its value alone. Final success: the "
+               "last epoch's test episodes; evaluated success: `cfgail eval` of the last "
+               "checkpoint; p: Welch's t-test against the table's first group; steps to 0.5 / "
+               "0.9: where the mean curve first reaches them.", ""]
     made = []
     for task, by_demos in sorted(group_runs(runs).items()):
-        summary += summary_tables(task, by_demos) + episodes.end_reward_lines(task, by_demos) + \
-            probe.goal_probe_lines(task, by_demos)
+        summary += summary_tables(task, by_demos) + claims.claim_lines(task, by_demos) + \
+            episodes.end_reward_lines(task, by_demos) + probe.goal_probe_lines(task, by_demos)
         slug = task.replace("Fetch", "").lower()
         for stem, draw in FIGURES:
             name = f"{stem}_{slug}.png"

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""A markdown table of groups of cfgail runs: per group the final test success (mean +- std over
-runs), the mean over epochs (area under the success curve), the env steps at which the mean curve
+"""A markdown table of groups of cfgail runs: per group the final test success (mean +- sample
+std over runs), the mean over epochs (area under the success curve), the env steps at which the mean curve
 first reaches 0.5 and 0.9, wall time per run and in all, and a Welch t-test p-value of each
 group's final success against the first group's; where every run has an eval.json of its last
 epoch (`cfgail eval`), also the evaluated success and its p-value.
@@ -13,7 +13,7 @@ import math
 import os
 import sys
 
-from figlib.stats import mean_std, welch_p
+from figlib.stats import mean_std_text, welch_p
 from plot_curves import parse_groups, read_progress
 
 
@@ -56,24 +56,22 @@ def summary_lines(groups):
         final = [s[-1] for s in success]
         steps = [row["env_steps"] for row in tables[0][:epochs]]
         curve = [sum(s[e] for s in success) / len(success) for e in range(epochs)]
-        auc = mean_std([sum(s) / len(s) for s in success])
-        wall = mean_std([t[epochs - 1]["wall_s"] / 60 for t in tables])
+        auc = [sum(s) / len(s) for s in success]
+        wall = sum(t[epochs - 1]["wall_s"] / 60 for t in tables) / len(tables)
         # the compute the group took: every run to its own last epoch
         hours = sum(t[-1]["wall_s"] for t in tables) / 3600
-        fm, fs = mean_std(final)
         first_final = first_final if first_final is not None else final
         # the last checkpoint's evaluation (more episodes than one epoch's test), when all have it
         evals = [eval_success(r, len(t)) for r, t in zip(runs, tables)]
         evaluated, eval_text = None, "-"
         if all(e is not None for e in evals) and all(len(t) == epochs for t in tables):
             evaluated = [e[0] for e in evals]
-            em, es = mean_std(evaluated)
-            eval_text = f"{em:.2f} +- {es:.2f} ({min(e[1] for e in evals)} ep.)"
+            eval_text = f"{mean_std_text(evaluated)} ({min(e[1] for e in evals)} ep.)"
         if first_eval is None and label == groups[0][0]:
             first_eval = evaluated
-        lines.append(f"| {label} | {len(tables)} | {epochs} | {fm:.2f} +- {fs:.2f} | "
-                     f"{auc[0]:.2f} +- {auc[1]:.2f} | {first_reach(steps, curve, 0.5)} | "
-                     f"{first_reach(steps, curve, 0.9)} | {wall[0]:.0f} min | {hours:.1f} h | "
+        lines.append(f"| {label} | {len(tables)} | {epochs} | {mean_std_text(final)} | "
+                     f"{mean_std_text(auc)} | {first_reach(steps, curve, 0.5)} | "
+                     f"{first_reach(steps, curve, 0.9)} | {wall:.0f} min | {hours:.1f} h | "
                      f"{p_text(final, first_final)} | {eval_text} | "
                      f"{p_text(evaluated, first_eval)} |")
     return lines

@@ -1,6 +1,7 @@
 """D along episodes: Fig. 6 (expert, successful and failed episodes, per timestep) and the table
 of D at the end of the evaluation episodes."""
 import collections
+import functools
 import os
 
 import matplotlib
@@ -10,7 +11,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from figlib.runs import IMITATION, curve_groups, evaluation_csv, read_csv, seed_order  # noqa: E402
-from figlib.stats import bin_names, bins  # noqa: E402
+from figlib.stats import bin_names, bins, nan_mean_std  # noqa: E402
 from plot_curves import save_figure  # noqa: E402
 
 
@@ -29,9 +30,10 @@ def trajectory_file(run):
 EvalEpisode = collections.namedtuple("EvalEpisode", "success d distance gripper")
 
 
+@functools.lru_cache(maxsize=None)
 def eval_episodes(run):
     """The evaluation episodes in the run's eval_rewards as EvalEpisode, or None when it has
-    none."""
+    none; read once per run."""
     table = evaluation_csv(run, "eval_rewards")
     if table is None:
         return None
@@ -106,7 +108,7 @@ def figure_6(task, by_demos, out):
             if curves[kind]:
                 steps = min(len(v) for v in curves[kind])
                 values = np.array([v[:steps] for v in curves[kind]])
-                mean, std = values.mean(axis=0), values.std(axis=0)
+                mean, std = nan_mean_std(values)
                 bottom.plot(range(steps), mean, label=f"{kind} (runs={len(values)})")
                 bottom.fill_between(range(steps), mean - std, mean + std, alpha=0.2)
                 rows += [(label, f"all runs, {source}", kind, ti, round(m, 6), round(sd, 6),

@@ -7,6 +7,9 @@ import gzip
 import json
 import os
 
+from plot_curves import read_progress
+from summarise import eval_success
+
 # the methods that learn from demos, and the order of methods in tables and legends
 IMITATION = ["goalgail", "cf-goalgail"]
 METHOD_ORDER = ["goalgail", "cf-goalgail", "her"]
@@ -120,6 +123,25 @@ def curve_groups(by_demos, count):
     base = [(l, r) for l, r in by_demos.get(count, {}).items() if not l.diffs]
     base += [(l, r) for l, r in by_demos.get(0, {}).items()]
     return [(l, dict(base)[l]) for l in ordered(dict(base))]
+
+
+def longer_groups(by_demos, count):
+    """[(label, runs)] at `count` demos of the imitation methods' groups that differ from their
+    method's usual runs in the number of epochs alone (runs trained on towards convergence)."""
+    labels = by_demos.get(count, {})
+    return [(l, labels[l]) for l in ordered(labels)
+            if l.method in IMITATION and set(l.diffs) == {"epochs"}]
+
+
+def final_success(runs):
+    """({run: success at the end of training}, what it is): the evaluations of the last
+    checkpoints (eval.json) when every run has one, else the last epoch's test episodes."""
+    last = {r: read_progress(r)[-1] for r in runs}
+    evaluated = {r: eval_success(r, int(last[r]["epoch"])) for r in runs}
+    if all(evaluated.values()):
+        episodes = "/".join(map(str, sorted({e[1] for e in evaluated.values()})))
+        return {r: e[0] for r, e in evaluated.items()}, f"evaluated success ({episodes} episodes)"
+    return {r: last[r]["test/success_rate"] for r in runs}, "final test success"
 
 
 def read_csv(path):

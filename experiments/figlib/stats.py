@@ -1,13 +1,38 @@
-"""Statistics of the tables: mean and spread over runs, Student's t distribution, Welch's test,
-and the bins that split a distance."""
+"""Statistics of the tables: mean and sample standard deviation over runs, Student's t
+distribution, Welch's and the paired t-test with confidence intervals and the smallest
+detectable difference, and the bins that split a distance."""
+import collections
 import math
 
 import numpy as np
 
 
 def mean_std(values):
+    """Mean and sample standard deviation (ddof 1; NaN for a single value) of values."""
     m = sum(values) / len(values)
-    return m, math.sqrt(sum((v - m) ** 2 for v in values) / len(values))
+    if len(values) < 2:
+        return m, math.nan
+    return m, math.sqrt(sum((v - m) ** 2 for v in values) / (len(values) - 1))
+
+
+def mean_std_text(values, digits=2):
+    """'mean +- sample std' of values with `digits` decimals, the mean alone for one value, '-'
+    for none."""
+    if not values:
+        return "-"
+    m, s = mean_std(values)
+    return f"{m:.{digits}f}" if math.isnan(s) else f"{m:.{digits}f} +- {s:.{digits}f}"
+
+
+def nan_mean_std(cells):
+    """Mean and sample std over runs (axis 0) of each column, leaving out NaN (a run without a
+    value there): NaN where no run has a value, std NaN where one has."""
+    ms, ss = np.full(cells.shape[1], np.nan), np.full(cells.shape[1], np.nan)
+    for column, values in enumerate(cells.T):
+        values = [v for v in values if not np.isnan(v)]
+        if values:
+            ms[column], ss[column] = mean_std(values)
+    return ms, ss
 
 
 def incomplete_beta(x, a, b):
@@ -38,35 +63,81 @@ def incomplete_beta(x, a, b):
     return front * (f - 1.0)
 
 
-def welch_p(a, b):
-    """Two-sided Welch t-test p-value of the means of a and b: Student's t with the
-    Welch-Satterthwaite degrees of freedom."""
+def t_cdf(t, df):
+    """P(T <= t) of Student's t distribution with df degrees of freedom."""
+    tail = 0.5 * incomplete_beta(df / (df + t * t), df / 2.0, 0.5)
+    return 1.0 - tail if t > 0 else tail
+
+
+def t_quantile(p, df):
+    """The t with t_cdf(t, df) = p, by bisection."""
+    low, high = -1.0, 1.0
+    while t_cdf(low, df) > p:
+        low *= 2.0
+    while t_cdf(high, df) < p:
+        high *= 2.0
+    for _ in range(100):
+        middle = (low + high) / 2.0
+        low, high = (middle, high) if t_cdf(middle, df) < p else (low, middle)
+    return (low + high) / 2.0
+
+
+# the tests' two-sided level, and the power at which the smallest detectable difference is given
+ALPHA = 0.05
+POWER = 0.8
+
+# a t-test of a difference of means: the difference, its standard error, the degrees of freedom,
+# the two-sided p, the ends of its 1 - ALPHA confidence interval, and the smallest true
+# difference it detects with probability POWER at level ALPHA
+TTest = collections.namedtuple("TTest", "diff se df p low high detectable")
+
+
+def t_test(diff, se, df):
+    """The TTest of a difference with standard error se and df degrees of freedom; with se 0, p
+    is 0 (1 for no difference) and the interval one point. The smallest detectable difference is
+    (t_{1-ALPHA/2} + t_{POWER}) se, the normal approximation of the noncentral t."""
+    half, reach = t_quantile(1.0 - ALPHA / 2.0, df), t_quantile(POWER, df)
+    if se == 0:
+        p = 1.0 if diff == 0 else 0.0
+    else:
+        t = diff / se
+        p = incomplete_beta(df / (df + t * t), df / 2.0, 0.5)
+    return TTest(diff, se, df, p, diff - half * se, diff + half * se, (half + reach) * se)
+
+
+def welch(a, b):
+    """Welch's t-test of mean(a) - mean(b): the sample variances, Student's t with the
+    Welch-Satterthwaite degrees of freedom; None with fewer than 2 values on a side."""
     if len(a) < 2 or len(b) < 2:
-        return float("nan")
-    ma, mb = sum(a) / len(a), sum(b) / len(b)
-    va = sum((x - ma) ** 2 for x in a) / (len(a) - 1) / len(a)
-    vb = sum((x - mb) ** 2 for x in b) / (len(b) - 1) / len(b)
+        return None
+    (ma, sa), (mb, sb) = mean_std(a), mean_std(b)
+    va, vb = sa * sa / len(a), sb * sb / len(b)
     if va + vb == 0:
-        return 1.0 if ma == mb else 0.0
-    t = (ma - mb) / math.sqrt(va + vb)
+        return t_test(ma - mb, 0.0, len(a) + len(b) - 2)
     df = (va + vb) ** 2 / (va ** 2 / (len(a) - 1) + vb ** 2 / (len(b) - 1))
-    return incomplete_beta(df / (df + t * t), df / 2.0, 0.5)
+    return t_test(ma - mb, math.sqrt(va + vb), df)
+
+
+def welch_p(a, b):
+    """Two-sided p of Welch's t-test of the means of a and b, NaN with fewer than 2 values on a
+    side."""
+    test = welch(a, b)
+    return math.nan if test is None else test.p
+
+
+def paired(a, b):
+    """Student's t-test of the mean of the differences a_i - b_i of pairs (n - 1 degrees of
+    freedom); None with fewer than 2 pairs."""
+    diffs = [x - y for x, y in zip(a, b)]
+    if len(diffs) < 2:
+        return None
+    m, s = mean_std(diffs)
+    return t_test(m, s / math.sqrt(len(diffs)), len(diffs) - 1)
 
 
 def mean_std_cell(values):
-    """'mean +- std' of values over runs, '-' when none has a value."""
-    values = np.asarray(values)
-    return "-" if np.isnan(values).all() else "%.2f +- %.2f" % (np.nanmean(values),
-                                                                 np.nanstd(values))
-
-
-def nan_mean_std(cells):
-    """Mean and std over runs (axis 0) of each bin, NaN where no run has a value."""
-    filled = ~np.isnan(cells).all(axis=0)
-    ms, ss = np.full(cells.shape[1], np.nan), np.full(cells.shape[1], np.nan)
-    ms[filled] = np.nanmean(cells[:, filled], axis=0)
-    ss[filled] = np.nanstd(cells[:, filled], axis=0)
-    return ms, ss
+    """mean_std_text of the values over runs that are not NaN."""
+    return mean_std_text([v for v in values if not np.isnan(v)])
 
 
 def bins(cuts):

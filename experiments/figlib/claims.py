@@ -1,0 +1,185 @@
+"""The paper's claims, one table row each: our numbers on both sides (mean +- sample std, runs),
+Welch's test and the paired test by seed (runs of two methods with one seed share their demos
+and evaluation goals), the 95 % confidence interval of the mean difference, the smallest
+difference the seeds detect with 80 % power, and a verdict."""
+import json
+
+import numpy as np
+
+from figlib.episodes import eval_episodes
+from figlib.rewards import reward_epochs, reward_samples
+from figlib.runs import final_success, longer_groups, read_config
+from figlib.stats import ALPHA, POWER, mean_std_text, paired, welch
+from plot_curves import read_progress
+
+
+def by_seed(values):
+    """{seed: value} of {run: value}."""
+    return {read_config(r)["seed"]: v for r, v in values.items()}
+
+
+def final_measure(a, b):
+    """Success at the end of training of runs a and b (final_success over both), and its name."""
+    final, name = final_success(a + b)
+    return [final[r] for r in a], [final[r] for r in b], name
+
+
+def auc_measure(a, b):
+    """Each run's mean test success over the epochs all runs of a and b have (the area under its
+    learning curve: the higher, the faster it learnt)."""
+    tables = {r: read_progress(r) for r in a + b}
+    epochs = min(len(t) for t in tables.values())
+    auc = {r: np.mean([row["test/success_rate"] for row in t[:epochs]]) for r, t in tables.items()}
+    return [auc[r] for r in a], [auc[r] for r in b], f"mean test success over {epochs} epochs"
+
+
+def expert_d_measure(a, b):
+    """Each run's mean D on the expert samples of the last epoch every run has samples of; None
+    where a run has none."""
+    epochs = reward_epochs(a + b)
+    if not epochs:
+        return None
+    d = {r: np.mean(reward_samples(r)[epochs[-1]]["expert"]) for r in a + b}
+    return [d[r] for r in a], [d[r] for r in b], f"mean D on expert samples, epoch {epochs[-1]}"
+
+
+def d_steps_measure(a, b):
+    """Each run's mean |D(t+1) - D(t)| along its evaluation episodes (how much D swings from one
+    step to the next); None where a run has no eval_rewards."""
+    episodes = {r: eval_episodes(r) for r in a + b}
+    if any(e is None for e in episodes.values()):
+        return None
+    swing = {r: np.mean([np.mean(np.abs(np.diff(e.d))) for e in es]) for r, es in episodes.items()}
+    return ([swing[r] for r in a], [swing[r] for r in b],
+            "mean step-to-step change of D along the evaluation episodes")
+
+
+def verdict(test, sign):
+    """Whether a test of a difference expected to have `sign` (+1: above 0, -1: below) shows it:
+    its confidence interval on the expected side of 0, on the other, or across it."""
+    if test is None:
+        return "too few runs"
+    if (test.low > 0 if sign > 0 else test.high < 0):
+        return "holds"
+    if (test.high < 0 if sign > 0 else test.low > 0):
+        return "contradicted: the difference has the other sign"
+    return f"not shown ({POWER:.0%} power only for a difference of {test.detectable:.3f} or more)"
+
+
+def seed_pairs(runs_a, a, runs_b, b):
+    """The values a (of runs_a) and b (of runs_b) of the seeds both sides have, in seed order."""
+    seeds_a, seeds_b = by_seed(dict(zip(runs_a, a))), by_seed(dict(zip(runs_b, b)))
+    common = sorted(set(seeds_a) & set(seeds_b))
+    return [seeds_a[s] for s in common], [seeds_b[s] for s in common]
+
+
+def row_text(claim, measure, first, second, tests, sign):
+    """A table row: first and second are (name, values); tests is (the test the verdict reads,
+    what it is, the paired test or None, Welch's or None)."""
+    test, kind, paired_test, welch_test = tests
+    interval = "-" if test is None else \
+        f"{test.diff:+.3f} [{test.low:+.3f}, {test.high:+.3f}] ({kind})"
+    sides = [f"{name}: {mean_std_text(values, 3)} ({len(values)})"
+             for name, values in (first, second)]
+    return (f"| {claim} | {measure} | {sides[0]} | {sides[1]} | {interval} | "
+            f"{'-' if paired_test is None else '%.3f' % paired_test.p} | "
+            f"{'-' if welch_test is None else '%.3f' % welch_test.p} | "
+            f"{'-' if test is None else '%.3f' % test.detectable} | {verdict(test, sign)} |")
+
+
+def claim_row(claim, sign, values, groups):
+    """The row of a claim that group A is above (sign +1) or below (-1) group B: values is (A's
+    values, B's values, measure), in the order of the runs of groups ([(label, runs)] of A and
+    B); the verdict reads the paired test by seed where two seeds or more are on both sides, else
+    Welch's."""
+    (label_a, runs_a), (label_b, runs_b) = groups
+    a, b, measure = values
+    welch_test = welch(a, b)
+    pairs = seed_pairs(runs_a, a, runs_b, b)
+    paired_test = paired(*pairs)
+    tests = (paired_test, f"paired, {len(pairs[0])} seeds", paired_test, welch_test) \
+        if paired_test else (welch_test, "Welch", None, welch_test)
+    return row_text(claim, measure, (label_a, a), (label_b, b), tests, sign)
+
+
+def comparison_rows(ahead, behind, claims):
+    """Rows of claims [(text, sign, measure)] about groups ahead and behind ((label, runs)); a
+    measure that has no data for them gives no row."""
+    rows = []
+    for text, sign, measure in claims:
+        values = measure(ahead[1], behind[1])
+        if values is not None:
+            rows.append(claim_row(text, sign, values, (ahead, behind)))
+    return rows
+
+
+def claim_lines(task, by_demos):
+    """Markdown lines: the task's table of the paper's claims (Fig. 4-7) and of the expert as
+    counterfactual source against goalgail and cf_source=policy; empty where neither method ran."""
+    base = {count: {l.method: runs for l, runs in labels.items() if not l.diffs}
+            for count, labels in by_demos.items() if count > 0}
+    rows = []
+    ten = base.get(10, {})
+    cf, gg = ("cf-goalgail", ten.get("cf-goalgail")), ("goalgail", ten.get("goalgail"))
+    if cf[1] and gg[1]:
+        rows += comparison_rows(cf, gg, [
+            ("Fig. 4: cf-goalgail reaches a higher final success", 1, final_measure),
+            ("Fig. 4: cf-goalgail learns faster", 1, auc_measure),
+            ("Fig. 5: counterfactuals pull D on expert data down (paper: ~0.6 against goalgail's "
+             "~0.9)", -1, expert_d_measure),
+            ("Fig. 6: cf-goalgail's reward is steadier along an episode", -1, d_steps_measure)])
+    # Fig. 7: ahead at every number of demos, and a milder decline towards few demos
+    counts = sorted(c for c, methods in base.items() if {"goalgail", "cf-goalgail"} <= set(methods))
+    if len(counts) > 1:
+        for count in counts:
+            rows += comparison_rows(("cf-goalgail", base[count]["cf-goalgail"]),
+                                    ("goalgail", base[count]["goalgail"]),
+                                    [(f"Fig. 7: cf-goalgail ahead at {count} demos", 1,
+                                      final_measure)])
+        rows.append(decline_claim(base, counts[0], counts[-1]))
+    # the 10-demo runs trained on towards convergence
+    longer = {l.method: (l, runs) for l, runs in longer_groups(by_demos, 10)}
+    if {"goalgail", "cf-goalgail"} <= set(longer):
+        rows += comparison_rows(longer["cf-goalgail"], longer["goalgail"], [
+            (f"Fig. 7 at convergence: cf-goalgail ahead at 10 demos after "
+             f"{longer['cf-goalgail'][0].diffs['epochs']} epochs", 1, final_measure)])
+    # the expert demonstrations as counterfactual source (section 4.2's text)
+    expert = [(l, runs) for l, runs in by_demos.get(10, {}).items()
+              if l.method == "cf-goalgail" and l.diffs == {"cf_source": json.dumps("expert")}]
+    for source in expert:
+        for other in (gg, ("cf-goalgail cf_source=policy", cf[1])):
+            if other[1]:
+                rows += comparison_rows(source, other, [
+                    (f"cf_source=expert ahead of {other[0]} in final success", 1, final_measure),
+                    (f"cf_source=expert ahead of {other[0]} in learning speed", 1, auc_measure)])
+    if not rows:
+        return []
+    return [f"### {task}: the paper's claims", "",
+            f"Each row: a claim, the measure per run, both sides' mean +- sample std (runs), the "
+            f"mean difference (first minus second) with its {1 - ALPHA:.0%} confidence interval "
+            f"from Student's t (paired by seed where both sides have two seeds or more, else "
+            f"Welch's), the paired and Welch's two-sided p, the smallest true difference that test "
+            f"detects with {POWER:.0%} power at level {ALPHA:g} (normal approximation of the "
+            f"noncentral t: (t_{{{1 - ALPHA / 2:g}}} + t_{{{POWER:g}}}) x standard error; a little "
+            f"optimistic at 3 seeds) and the verdict (holds: the interval lies on the claimed "
+            f"side of 0).", "",
+            f"| claim | measure | first | second | difference, {1 - ALPHA:.0%} CI | paired p | "
+            "Welch p | detectable | verdict |",
+            "|---|---|---|---|---|---|---|---|---|"] + rows + [""]
+
+
+def decline_claim(base, low, high):
+    """The row of Fig. 7's milder decline: the per-seed differences cf-goalgail - goalgail at
+    `low` demos against those at `high` (Welch's test between the two sets, which come from
+    different runs; a milder decline for cf-goalgail makes the first set larger)."""
+    gaps = []
+    for count in (low, high):
+        cf, gg = base[count]["cf-goalgail"], base[count]["goalgail"]
+        a, b, measure = final_measure(cf, gg)
+        ahead, behind = seed_pairs(cf, a, gg, b)
+        gaps.append([x - y for x, y in zip(ahead, behind)])
+    test = welch(*gaps)
+    return row_text(f"Fig. 7: cf-goalgail declines less from {high} to {low} demos",
+                    f"{measure}, cf-goalgail minus goalgail per seed",
+                    (f"{low} demos", gaps[0]), (f"{high} demos", gaps[1]),
+                    (test, "Welch", None, test), 1)
