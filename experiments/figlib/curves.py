@@ -48,6 +48,15 @@ def figure_cf_quality(task, by_demos, out):
     return True
 
 
+def success_figure(groups, title, out):
+    """One panel of the test success of [(label, runs)] groups under title, saved to out."""
+    fig, ax = plt.subplots(figsize=(6, 4))
+    rows = plot_groups(ax, groups, *SUCCESS)
+    ax.set_title(title)
+    save_figure(fig, out, CURVE_HEADER, rows)
+    return True
+
+
 def figure_ablation(task, by_demos, out):
     """Variants of the imitation methods beside their defaults, 10 demos (the runs trained for
     longer have their own figure)."""
@@ -57,11 +66,7 @@ def figure_ablation(task, by_demos, out):
     if not variants:
         return False
     groups = [(l, labels[l]) for l in ordered(labels) if l in variants or l in IMITATION]
-    fig, ax = plt.subplots(figsize=(6, 4))
-    rows = plot_groups(ax, groups, *SUCCESS)
-    ax.set_title(f"{task}: ablations, 10 demos")
-    save_figure(fig, out, CURVE_HEADER, rows)
-    return True
+    return success_figure(groups, f"{task}: ablations, 10 demos", out)
 
 
 def figure_converge(task, by_demos, out):
@@ -70,10 +75,5 @@ def figure_converge(task, by_demos, out):
     groups = longer_groups(by_demos, 10)
     if not groups:
         return False
-    fig, ax = plt.subplots(figsize=(7, 4))
-    rows = plot_groups(ax, groups, *SUCCESS)
     epochs = "/".join(sorted({l.diffs["epochs"] for l, _ in groups}, key=int))
-    ax.set_title(f"{task}, 10 demos, {epochs} epochs: test success (mean, sample std over seeds)",
-                 fontsize=10)
-    save_figure(fig, out, CURVE_HEADER, rows)
-    return True
+    return success_figure(groups, f"{task}, 10 demos, {epochs} epochs", out)
