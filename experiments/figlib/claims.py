@@ -1,7 +1,7 @@
 """The paper's claims, one table row each: our numbers on both sides (mean +- sample std, runs),
 Welch's test and the paired test by seed (runs of two methods with one seed share their demos
-and evaluation goals), the 95 % confidence interval of the mean difference, the smallest
-difference the seeds detect with 80 % power, and a verdict."""
+and evaluation goals), the confidence interval of the mean difference, the smallest difference
+the seeds detect with the power stats.POWER, and a verdict."""
 import json
 
 import numpy as np
@@ -102,14 +102,14 @@ def claim_row(claim, sign, values, groups):
     return row_text(claim, measure, (label_a, a), (label_b, b), tests, sign)
 
 
-def comparison_rows(ahead, behind, claims):
-    """Rows of claims [(text, sign, measure)] about groups ahead and behind ((label, runs)); a
+def comparison_rows(first, second, claims):
+    """Rows of claims [(text, sign, measure)] about groups first and second ((label, runs)); a
     measure that has no data for them gives no row."""
     rows = []
     for text, sign, measure in claims:
-        values = measure(ahead[1], behind[1])
+        values = measure(first[1], second[1])
         if values is not None:
-            rows.append(claim_row(text, sign, values, (ahead, behind)))
+            rows.append(claim_row(text, sign, values, (first, second)))
     return rows
 
 
