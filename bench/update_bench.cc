@@ -149,27 +149,43 @@ Json BenchHer(const BenchOptions& options, RandomData& data, rl::Ddpg& agent) {
 
 // One full training cycle of a method through train::Agent (SCM finetuning, D updates with
 // counterfactuals, 40 DDPG updates, targets), on random FetchPush-shaped data with 10 expert
-// episodes. updates_per_s counts DDPG updates, so the rows compare whole methods.
+// episodes, with the time of each of Algorithm 1's update steps. updates_per_s counts DDPG
+// updates, so the rows compare whole methods.
 Json BenchMethodCycle(const BenchOptions& options, const std::string& method, RandomData& data,
                       rl::ReplayBuffer& expert) {
   train::TrainConfig config;
-  config.method = method;
+  config.method = train::ParseMethod(method);
   train::Agent agent(config, {kObs, kGoal, kAction}, FetchReward);
+  rl::ReplayBuffer* demos = config.UsesDemos() ? &expert : nullptr;
   Rng rng(3);
+  const char* const steps[] = {"scm", "discriminator", "policy"};
   std::vector<double> cycle_ms;
+  std::map<std::string, std::vector<double>> step_ms;
   const double round_seconds = options.seconds / std::max(1, options.repeats);
   for (int r = 0; r < options.repeats; ++r) {
     int cycles = 0;
+    double step_s[3] = {0.0, 0.0, 0.0};
     const auto start = Clock::now();
+    // Algorithm 1's update steps of one cycle, each timed
+    auto timed = [&](int step, auto&& run) {
+      const auto t0 = Clock::now();
+      run();
+      step_s[step] += std::chrono::duration<double>(Clock::now() - t0).count();
+    };
     while (cycles == 0 || std::chrono::duration<double>(Clock::now() - start).count() < round_seconds) {
-      agent.TrainCycle(data.buffer, method == "her" ? nullptr : &expert, rng);
+      timed(0, [&] { agent.FinetuneScm(data.buffer, demos); });
+      timed(1, [&] { agent.UpdateDiscriminator(data.buffer, demos, rng); });
+      timed(2, [&] { agent.UpdatePolicy(data.buffer, demos); });
       ++cycles;
     }
     cycle_ms.push_back(1e3 * std::chrono::duration<double>(Clock::now() - start).count() / cycles);
+    for (int k = 0; k < 3; ++k) step_ms[steps[k]].push_back(1e3 * step_s[k] / cycles);
   }
   const double ms = Median(cycle_ms);
+  Json split = {{"cycle", ms}};
+  for (const char* step : steps) split[step] = Median(step_ms[step]);
   return Json{{"updates_per_s", 1e3 * config.updates_per_cycle / ms},
-              {"split_ms", {{"cycle", ms}}},
+              {"split_ms", split},
               {"ddpg_updates_per_cycle", config.updates_per_cycle},
               {"d_updates_per_cycle", method == "her" ? 0 : config.discriminator.updates_per_cycle},
               {"scm_updates_per_cycle", method == "cf-goalgail" ? config.scm.updates_per_cycle : 0}};

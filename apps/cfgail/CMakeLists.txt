@@ -2,5 +2,3 @@ add_executable(cfgail main.cc data_commands.cc train_commands.cc bench_command.c
 target_include_directories(cfgail PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(cfgail PRIVATE cfgail_train cfgail_bench CLI11::CLI11)
 set_property(TARGET cfgail PROPERTY JOB_POOL_COMPILE heavy)
-target_compile_definitions(cfgail PRIVATE CFGAIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                           CFGAIL_PYTHON="${CFGAIL_PYTHON}")

@@ -7,7 +7,6 @@
 #include "cfgail/core/progress.h"
 #include "cfgail/data/minari_dataset.h"
 #include "cfgail/env/goal_env.h"
-#include "cfgail/expert/policy.h"
 #include "cfgail/train/rollout.h"
 #include "commands.h"
 
@@ -48,18 +47,16 @@ void AddDemosCommand(CLI::App& app) {
       throw Error("--episodes must be a positive integer, got " + std::to_string(*episodes));
     }
     auto env = env::MakeEnv(*env_name);
-    auto expert = expert::MakeExpert(*env);
     // record with a progress line, one episode at a time
-    std::vector<data::Episode> recorded;
     ProgressLine progress("episode", *episodes);
     int successes = 0;
-    for (int i = 0; i < *episodes; ++i) {
-      recorded.push_back(train::RunEpisode(*env, *expert, SplitSeed(*seed, i)));
-      successes += recorded.back().FinalSuccess();
-      progress.Update(i + 1, "success " + std::to_string(successes) + "/" + std::to_string(i + 1));
-    }
+    const train::Demos demos =
+        train::RecordDemos(*env, *episodes, *seed, [&](int done, const data::Episode& e) {
+          successes += e.FinalSuccess();
+          progress.Update(done, "success " + std::to_string(successes) + "/" + std::to_string(done));
+        });
     progress.Finish();
-    data::WriteDataset(*out, train::DatasetInfoFor(*env, expert->Name()), recorded);
+    data::WriteDataset(*out, demos.info, demos.episodes);
     const data::DatasetSummary summary = data::Summarise(data::ReadDataset(*out, *env_name));
     if (!*json) std::printf("wrote %s\n", out->c_str());
     PrintSummary(summary, *json);

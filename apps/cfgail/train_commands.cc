@@ -1,7 +1,6 @@
 // `cfgail train` starts or resumes a run of any method; `cfgail eval` scores a run's checkpoint;
 // `cfgail refit-d` trains a fresh D alone on a run's frozen buffers and probes it.
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
@@ -46,18 +45,6 @@ train::TrainConfig ResolveConfig(const TrainArgs& args, const CLI::App& cmd) {
   return config;
 }
 
-// curve.png of the run's test success, drawn by the project's plot script; empty when it fails
-std::string PlotCurve(const std::filesystem::path& run_dir, const std::string& label) {
-  const std::filesystem::path script =
-      std::filesystem::path(CFGAIL_SOURCE_DIR) / "experiments" / "plot_curves.py";
-  const std::filesystem::path png = run_dir / "curve.png";
-  if (!std::filesystem::exists(script)) return "";
-  const std::string command = std::string(CFGAIL_PYTHON) + " " + script.string() + " --out '" +
-                              png.string() + "' --title '" + label + "' '" + label + "=" +
-                              run_dir.string() + "' > /dev/null 2>&1";
-  return std::system(command.c_str()) == 0 ? png.string() : "";
-}
-
 }  // namespace
 
 void AddTrainCommand(CLI::App& app, const std::string& command_line) {
@@ -82,7 +69,7 @@ void AddTrainCommand(CLI::App& app, const std::string& command_line) {
   cmd->add_option("--num-demos", args->num_demos, "Demonstrations to record (default 10)");
   cmd->add_option("--config", args->config_file, "JSON file of config keys (see a run's config.json)");
   cmd->add_option("--set", args->overrides,
-                  "Override a config key, repeatable: --set cf_sigma=0.1 --set ddpg.gamma=0.95");
+                  "Override a config key, repeatable: --set scm.cf_sigma=0.1 --set ddpg.gamma=0.95");
   cmd->add_option("--resume", args->resume, "Continue the run in this directory from its checkpoint");
   cmd->add_option("--stop-after", args->stop_after, "Stop after this many epochs of this call");
   cmd->add_flag("--quiet", args->quiet, "No progress line");
@@ -99,7 +86,7 @@ void AddTrainCommand(CLI::App& app, const std::string& command_line) {
     } else {
       const train::TrainConfig config = ResolveConfig(*args, *cmd);
       run_dir = args->run.empty() ? std::filesystem::path("runs") /
-                                        (config.env + "-" + config.method + "-s" +
+                                        (config.env + "-" + train::MethodName(config.method) + "-s" +
                                          std::to_string(config.seed))
                                   : std::filesystem::path(args->run);
       // the hyperparameters as a table at start
@@ -107,13 +94,11 @@ void AddTrainCommand(CLI::App& app, const std::string& command_line) {
       trainer = train::Trainer::Create(config, run_dir, command_line);
     }
     trainer->Train(args->stop_after, args->quiet);
-    const std::string curve = PlotCurve(
-        run_dir, trainer->Config().method + " on " + trainer->Config().env);
-    std::printf("run directory: %s\nprogress:      %s\ncurve:         %s\nepochs done:   %d/%d\n"
+    // figures are drawn by experiments/ (plot_curves.py, figures.py), not by the trainer
+    std::printf("run directory: %s\nprogress:      %s\nepochs done:   %d/%d\n"
                 "test success:  %.2f (last epoch)\n",
-                run_dir.c_str(), (run_dir / "progress.csv").c_str(),
-                curve.empty() ? "(not drawn: needs python3-matplotlib)" : curve.c_str(),
-                trainer->EpochsDone(), trainer->Config().epochs, trainer->LastTestSuccess());
+                run_dir.c_str(), (run_dir / "progress.csv").c_str(), trainer->EpochsDone(),
+                trainer->Config().epochs, trainer->LastTestSuccess());
   });
 }
 

@@ -15,7 +15,7 @@ cd "$work"
   grep -q '^\[1/4\] finished .* min; 3 to go, about [0-9.]* h$' first.txt &&
   grep -q '^\[4/4\] finished .* min; 0 to go, about 0.0 h$' first.txt &&
   [ "$(grep -c "^$cfgail train " first.txt)" -eq 4 ] || { echo "progress lines:"; cat first.txt; exit 1; }
-cf_sigma() { "$python" -c 'import json, sys; print(json.load(open(sys.argv[1]))["cf_sigma"])' "$1"; }
+cf_sigma() { "$python" -c 'import json, sys; print(json.load(open(sys.argv[1]))["scm"]["cf_sigma"])' "$1"; }
 for m in goalgail cf-goalgail; do
   for variant in "" -sigma0.1; do
     run=runs/tiny/FetchReach-$m-2demos-s0$variant
@@ -45,10 +45,22 @@ grep -q '^   0/2 epochs runs/tiny/FetchReach-goalgail-2demos-s1$' status.txt &&
 # clone has results/ but no runs/)
 "$src/experiments/collect_run.sh" runs/tiny/FetchReach-goalgail-2demos-s1 results/goalgail/FetchReach-2demos-s1 > /dev/null
 rm -rf runs/tiny/FetchReach-goalgail-2demos-s1
+set_commit() {  # the commit the collected run's run.json names
+  "$python" -c 'import json, sys; p = sys.argv[1]; r = json.load(open(p)); r["commit"] = sys.argv[2]
+json.dump(r, open(p, "w"))' results/goalgail/FetchReach-2demos-s1/run.json "$1"
+}
+set_commit abc1234
 "$python" "$src/experiments/sweep.py" "$src/experiments/tiny_sweep.json" more.json --status > collected.txt
 grep -q '^done     runs/tiny/FetchReach-goalgail-2demos-s1 (collected in results/goalgail/FetchReach-2demos-s1)$' collected.txt &&
   [ "$(tail -n 1 collected.txt)" = "5 of 5 runs done, 0 epochs to go" ] ||
   { echo "a collected run:"; cat collected.txt; exit 1; }
+# ... unless it trained from an uncommitted tree: then it is trained again
+set_commit abc1234-dirty
+"$python" "$src/experiments/sweep.py" "$src/experiments/tiny_sweep.json" more.json --status > dirty.txt
+grep -q '^retrain  runs/tiny/FetchReach-goalgail-2demos-s1 (results/goalgail/FetchReach-2demos-s1 trained from an uncommitted tree)$' dirty.txt &&
+  [ "$(tail -n 1 dirty.txt)" = "4 of 5 runs done, 2 epochs to go" ] ||
+  { echo "a collected run of a dirty tree:"; cat dirty.txt; exit 1; }
+set_commit abc1234
 # --max-runs N trains the queue's first N unfinished runs only (here of two new seeds)
 "$python" -c 'import json; cfg = json.load(open("more.json")); cfg.update(seeds=[2, 3])
 json.dump(cfg, open("later.json", "w"))'
@@ -70,4 +82,5 @@ sys.exit(0 if r.returncode != 0 and "another sweep is running" in r.stderr else 
   || { echo "a second sweep in the same root was not refused"; exit 1; }
 echo "sweep: 4 runs (2 methods x 2 variants), demos shared, variant keys set, finished runs skipped;"
 echo "       two configs as one queue (the shared run once, the new one run); --status counts them;"
-echo "       a run collected into results/ counts as finished; --max-runs stops the queue early"
+echo "       a run collected into results/ counts as finished unless it trained from an uncommitted"
+echo "       tree; --max-runs stops the queue early"

@@ -62,10 +62,10 @@ TEST(RewardTransformTest, LogTransformsAreClipped) {
 TEST(RewardTransformTest, NamesRoundTripAndBadNamesAreErrors) {
   for (const auto t :
        {RewardTransform::kProb, RewardTransform::kLogProb, RewardTransform::kNegLog1m}) {
-    EXPECT_EQ(ParseRewardTransform(RewardTransformName(t)), t);
+    EXPECT_EQ(ParseEnum<RewardTransform>(EnumName(t), "reward"), t);
   }
   try {
-    ParseRewardTransform("sigmoid");
+    ParseEnum<RewardTransform>("sigmoid", "reward transform");
     FAIL() << "expected an Error";
   } catch (const Error& e) {
     const std::string message = e.what();

@@ -40,8 +40,10 @@ TEST(TrainConfigTest, DefaultsAreTheBaselinesSettings) {
 TEST(TrainConfigTest, JsonRoundTrip) {
   TrainConfig c;
   c.env = "FetchReach";
-  c.method = "goalgail";
-  c.cf_sigma = 0.123;
+  c.method = Method::kGoalGail;
+  c.scm.cf_sigma = 0.123;
+  c.scm.cf_source = scm::CounterfactualSource::kExpert;
+  c.policy_input = PolicyInput::kMotivator;
   c.ddpg.gamma = 0.95;
   c.scm.m_dim = 7;
   const TrainConfig back = TrainConfig::FromJson(c.ToJson());
@@ -55,8 +57,8 @@ TEST(TrainConfigTest, BadValuesNameTheKey) {
   ExpectErrorMentions([] { TrainConfig::FromJson({{"epochz", 3}}); }, "epochz");
   ExpectErrorMentions([] { TrainConfig::FromJson({{"epochs", -1}}).Validate(); }, "epochs");
   ExpectErrorMentions([] { TrainConfig::FromJson({{"epochs", "many"}}); }, "epochs");
-  ExpectErrorMentions([] { TrainConfig::FromJson({{"cf_source", "both"}}).Validate(); },
-                      "cf_source");
+  ExpectErrorMentions([] { TrainConfig::FromJson({{"scm", {{"cf_source", "both"}}}}); },
+                      "'scm.cf_source' must be one of policy, expert, got \"both\"");
   ExpectErrorMentions([] { TrainConfig::FromJson({{"future_p", 1.5}}).Validate(); }, "future_p");
   ExpectErrorMentions([] { TrainConfig::FromJson({{"reward", "exp-d"}}).Validate(); }, "exp-d");
   ExpectErrorMentions([] { TrainConfig::FromJson({{"normaliser", {{"eps2", 1}}}}); }, "eps2");
@@ -65,14 +67,50 @@ TEST(TrainConfigTest, BadValuesNameTheKey) {
 TEST(TrainConfigTest, OverridesWalkNestedKeys) {
   Json j = TrainConfig().ToJson();
   ApplyOverride(j, "ddpg.gamma=0.9");
-  ApplyOverride(j, "cf_source=expert");
+  ApplyOverride(j, "scm.cf_source=expert");
   ApplyOverride(j, "trajectory_epochs=[1,2]");
   const TrainConfig c = TrainConfig::FromJson(j);
   EXPECT_DOUBLE_EQ(c.ddpg.gamma, 0.9);
-  EXPECT_EQ(c.cf_source, "expert");
+  EXPECT_EQ(c.scm.cf_source, scm::CounterfactualSource::kExpert);
   EXPECT_EQ(c.trajectory_epochs, (std::vector<int>{1, 2}));
   EXPECT_THROW(ApplyOverride(j, "novalue"), Error);
   EXPECT_THROW(ApplyOverride(j, "a..b=1"), Error);
+}
+
+// numbers are read strictly: no truncation, wrap-around or overflow, and enums by name only
+TEST(TrainConfigTest, NumbersAndNamesAreReadStrictly) {
+  ExpectErrorMentions([] { TrainConfig::FromJson({{"epochs", 1.9}}); },
+                      "'epochs' must be an integer in [-2147483648, 2147483647], got 1.9");
+  ExpectErrorMentions([] { TrainConfig::FromJson({{"epochs", 1e20}}); }, "'epochs' must be an integer");
+  ExpectErrorMentions([] { TrainConfig::FromJson({{"seed", -1}}); }, "'seed' must be an integer in [0, ");
+  ExpectErrorMentions([] { TrainConfig::FromJson(Json::parse(R"({"seed": 18446744073709551616})")); },
+                      "'seed' must be an integer");
+  ExpectErrorMentions([] { TrainConfig::FromJson({{"ddpg", {{"gamma", "0.9"}}}}); },
+                      "'ddpg.gamma' must be a finite number");
+  ExpectErrorMentions([] { TrainConfig::FromJson({{"method", "ppo"}}); },
+                      "'method' must be one of her, goalgail, cf-goalgail");
+  ExpectErrorMentions([] { TrainConfig::FromJson({{"threads", 1000}}).Validate(); },
+                      "'threads' must be an integer in [1, 256]");
+  ExpectErrorMentions([] { TrainConfig::FromJson({{"batch_size", 99999999}}).Validate(); },
+                      "'batch_size'");
+  // a number JSON cannot hold is a clear error, not an escaped parse exception
+  Json j = Json::object();
+  ApplyOverride(j, "scm.cf_sigma=1e999");
+  ExpectErrorMentions([&j] { TrainConfig::FromJson(j); }, "'scm.cf_sigma' must be a finite number");
+  ExpectErrorMentions([] { Json k = {{"epochs", 3}}; ApplyOverride(k, "epochs.x=1"); },
+                      "'epochs' is not a group of keys");
+  EXPECT_EQ(TrainConfig::FromJson({{"seed", 18446744073709551615ull}}).seed, 18446744073709551615ull);
+}
+
+// configs written before the counterfactual keys moved into scm still read, into scm
+TEST(TrainConfigTest, TopLevelCounterfactualKeysAreTheScms) {
+  const TrainConfig c = TrainConfig::FromJson({{"cf_sigma", 0.1}, {"cf_source", "expert"}});
+  EXPECT_DOUBLE_EQ(c.scm.cf_sigma, 0.1);
+  EXPECT_EQ(c.scm.cf_source, scm::CounterfactualSource::kExpert);
+  EXPECT_FALSE(c.ToJson().contains("cf_sigma"));
+  EXPECT_DOUBLE_EQ(c.ToJson()["scm"]["cf_sigma"].get<double>(), 0.1);
+  ExpectErrorMentions([] { TrainConfig::FromJson({{"cf_sigma", 0.1}, {"scm", {{"cf_sigma", 0.2}}}}); },
+                      "'cf_sigma' and 'scm.cf_sigma' both given");
 }
 
 }  // namespace

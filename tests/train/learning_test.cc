@@ -14,7 +14,7 @@ double TrainReach(const std::string& method, int epochs, int cycles, bool bf16 =
   TrainConfig c;
   c.ddpg.bf16_matmul = bf16;
   c.env = "FetchReach";
-  c.method = method;
+  c.method = ParseMethod(method);
   c.seed = 1;
   c.epochs = epochs;
   c.cycles = cycles;

@@ -15,8 +15,10 @@ inline TrainConfig TinyConfig(const std::string& variant) {
   TrainConfig c;
   c.env = "FetchReach";
   const size_t plus = variant.find('+');
-  c.method = variant.substr(0, plus);
-  if (plus != std::string::npos) c.policy_input = variant.substr(plus + 1);
+  c.method = ParseMethod(variant.substr(0, plus));
+  if (plus != std::string::npos) {
+    c.policy_input = ParseEnum<PolicyInput>(variant.substr(plus + 1), "policy input");
+  }
   c.seed = 7;
   c.epochs = 3;
   c.cycles = 2;

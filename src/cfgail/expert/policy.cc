@@ -14,16 +14,17 @@ using Rule = std::vector<double> (*)(const env::GoalObservation&);
 
 struct ScriptedRule {
   Rule rule;
-  const char* name;  // the algorithm_name of recorded datasets
+  const char* name;   // the algorithm_name of recorded datasets
+  int compared_dims;  // ComparedActionDims
 };
 
 // the stateless rule and expert name of each task
 const std::map<std::string, ScriptedRule>& Rules() {
   static const std::map<std::string, ScriptedRule> rules = {
-      {"FetchReach", {ReachAction, "scripted_reach"}},
-      {"FetchPush", {PushAction, "scripted_push"}},
-      {"FetchPickAndPlace", {PickAndPlaceAction, "scripted_pick_and_place"}},
-      {"FetchSlide", {SlideAction, "scripted_slide"}},
+      {"FetchReach", {ReachAction, "scripted_reach", 3}},
+      {"FetchPush", {PushAction, "scripted_push", 3}},
+      {"FetchPickAndPlace", {PickAndPlaceAction, "scripted_pick_and_place", 4}},
+      {"FetchSlide", {SlideAction, "scripted_slide", 3}},
   };
   return rules;
 }
@@ -63,5 +64,7 @@ std::unique_ptr<Policy> MakeExpert(env::GoalEnv& env) {
 std::vector<double> ExpertAction(const std::string& env_name, const env::GoalObservation& obs) {
   return RuleFor(env_name).rule(obs);
 }
+
+int ComparedActionDims(const std::string& env_name) { return RuleFor(env_name).compared_dims; }
 
 }  // namespace cfgail::expert

@@ -36,4 +36,9 @@ std::unique_ptr<Policy> MakeExpert(env::GoalEnv& env);
 // simulator. Returns [4] in [-1, 1]; throws Error for an unknown task or a wrong observation size.
 std::vector<double> ExpertAction(const std::string& env_name, const env::GoalObservation& obs);
 
+// The leading action dims in which ExpertAction is the expert's true choice: the gripper (dim 3)
+// only for FetchPickAndPlace, where it grasps; the other tasks keep it blocked. Throws Error for
+// an unknown task.
+int ComparedActionDims(const std::string& env_name);
+
 }  // namespace cfgail::expert

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "cfgail/core/error.h"
-#include "cfgail/core/files.h"
+#include "cfgail/nn/archive.h"
 #include "cfgail/nn/mlp.h"
 
 namespace cfgail::gail {
@@ -36,29 +36,11 @@ void DiscriminatorConfig::Validate() const {
   }
 }
 
-Json DiscriminatorConfig::ToJson() const {
-  return Json{{"hidden", hidden},
-              {"lr", lr},
-              {"batch_size", batch_size},
-              {"updates_per_cycle", updates_per_cycle},
-              {"grad_penalty", grad_penalty},
-              {"reward_clip", reward_clip},
-              {"relabel_p", relabel_p},
-              {"mismatch_p", mismatch_p}};
-}
+Json DiscriminatorConfig::ToJson() const { return ConfigToJson(*this); }
 
 DiscriminatorConfig DiscriminatorConfig::FromJson(const Json& j) {
-  // missing keys keep their defaults
-  const Json m = MergeKnownKeys(DiscriminatorConfig{}.ToJson(), j, kWhere);
   DiscriminatorConfig c;
-  c.hidden = JsonGet<std::vector<int>>(m, "hidden", kWhere);
-  c.lr = JsonGet<double>(m, "lr", kWhere);
-  c.batch_size = JsonGet<int>(m, "batch_size", kWhere);
-  c.updates_per_cycle = JsonGet<int>(m, "updates_per_cycle", kWhere);
-  c.grad_penalty = JsonGet<double>(m, "grad_penalty", kWhere);
-  c.reward_clip = JsonGet<double>(m, "reward_clip", kWhere);
-  c.relabel_p = JsonGet<double>(m, "relabel_p", kWhere);
-  c.mismatch_p = JsonGet<double>(m, "mismatch_p", kWhere);
+  ConfigFromJson(j, kWhere, c);
   c.Validate();
   return c;
 }
@@ -143,43 +125,21 @@ DiscriminatorMetrics Discriminator::Update(const torch::Tensor& expert_in,
   return metrics;
 }
 
-void Discriminator::Save(const std::string& path) {
-  // network and optimiser in one archive, written to a temp file and renamed
-  torch::serialize::OutputArchive archive, net_archive, optimiser_archive;
-  archive.write("signature", c10::IValue(impl_->Signature()));
-  impl_->net->save(net_archive);
-  impl_->optimiser.save(optimiser_archive);
-  archive.write("net", net_archive);
-  archive.write("optimiser", optimiser_archive);
-  std::string bytes;
-  archive.save_to([&bytes](const void* data, size_t size) {
-    bytes.append(static_cast<const char*>(data), size);
-    return size;
-  });
-  WriteFileAtomic(path, bytes);
+void Discriminator::Save(const std::string& path) const {
+  // network and optimiser in one archive
+  torch::serialize::OutputArchive archive;
+  nn::WriteState(archive, "net", *impl_->net);
+  nn::WriteState(archive, "optimiser", impl_->optimiser);
+  nn::SaveArchive(archive, impl_->Signature(), path);
 }
 
 void Discriminator::Load(const std::string& path) {
-  const std::string bytes = ReadFile(path);
-  try {
-    torch::serialize::InputArchive archive, net_archive, optimiser_archive;
-    archive.load_from(bytes.data(), bytes.size());
-    // the architecture must match before any tensor is read
-    c10::IValue signature;
-    archive.read("signature", signature);
-    if (!signature.isString() || signature.toStringRef() != impl_->Signature()) {
-      throw Error(path + ": checkpoint is " +
-                  (signature.isString() ? signature.toStringRef() : "not a discriminator") +
-                  ", expected " + impl_->Signature());
-    }
-    archive.read("net", net_archive);
-    archive.read("optimiser", optimiser_archive);
-    impl_->net->load(net_archive);
-    impl_->optimiser.load(optimiser_archive);
-  } catch (const c10::Error& e) {
-    throw Error(path + ": not a readable discriminator checkpoint (" + e.what_without_backtrace() +
-                ")");
-  }
+  Impl& impl = *impl_;
+  nn::LoadArchive(path, "discriminator", impl.Signature(),
+                  [&impl](torch::serialize::InputArchive& archive) {
+                    nn::ReadState(archive, "net", *impl.net);
+                    nn::ReadState(archive, "optimiser", impl.optimiser);
+                  });
 }
 
 }  // namespace cfgail::gail

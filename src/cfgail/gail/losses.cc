@@ -1,33 +1,13 @@
-// The pure functions of gail: the GAIL loss (eq. 7 / eq. 8), goal-mismatched negatives, the
-// gradient penalty and the transforms from logits to rewards.
+#include "cfgail/gail/losses.h"
+
 #include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "cfgail/core/error.h"
-#include "cfgail/gail/discriminator.h"
 
 namespace cfgail::gail {
 namespace F = torch::nn::functional;
-
-RewardTransform ParseRewardTransform(const std::string& name) {
-  if (name == "d") return RewardTransform::kProb;
-  if (name == "log-d") return RewardTransform::kLogProb;
-  if (name == "neg-log-1m-d") return RewardTransform::kNegLog1m;
-  throw Error("reward transform '" + name + "': expected one of d, log-d, neg-log-1m-d");
-}
-
-std::string RewardTransformName(RewardTransform t) {
-  switch (t) {
-    case RewardTransform::kProb:
-      return "d";
-    case RewardTransform::kLogProb:
-      return "log-d";
-    case RewardTransform::kNegLog1m:
-      return "neg-log-1m-d";
-  }
-  throw Error("reward transform: unknown enum value " + std::to_string(static_cast<int>(t)));
-}
 
 // eq. 7 / eq. 8: -log D on expert rows, -log(1 - D) on policy rows, with
 // -log sigmoid(l) = softplus(-l) and -log(1 - sigmoid(l)) = softplus(l).
@@ -96,3 +76,10 @@ torch::Tensor LogitsToReward(const torch::Tensor& logits, RewardTransform transf
 }
 
 }  // namespace cfgail::gail
+
+namespace cfgail {
+const std::vector<std::string>& EnumNames<gail::RewardTransform>::Get() {
+  static const std::vector<std::string> names = {"d", "log-d", "neg-log-1m-d"};
+  return names;
+}
+}  // namespace cfgail

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "cfgail/core/config_fields.h"
 #include "cfgail/core/json.h"
 
 namespace cfgail::nn {
@@ -13,6 +14,11 @@ struct NormaliserConfig {
   double eps = 0.01;          // floor of the std (baselines norm_eps)
   double clip_raw = 200.0;    // raw values are clipped to [-clip_raw, clip_raw] first (clip_obs)
   double clip_range = 5.0;    // normalised values are clipped to [-clip_range, clip_range]
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& c, Visit&& visit) {
+    visit("eps", c.eps), visit("clip_raw", c.clip_raw), visit("clip_range", c.clip_range);
+  }
 };
 
 // Running mean/std over every value ever added, per dimension (sums kept in double).

@@ -2,11 +2,9 @@
 
 #include <ATen/CPUGeneratorImpl.h>
 
-#include <filesystem>
-#include <set>
 
 #include "cfgail/core/error.h"
-#include "cfgail/core/files.h"
+#include "cfgail/nn/archive.h"
 #include "cfgail/nn/mlp.h"
 
 namespace cfgail::rl {
@@ -41,46 +39,11 @@ void DdpgConfig::Validate() const {
 double DdpgConfig::ClipLow() const { return clip_target_low / (1.0 - gamma); }
 double DdpgConfig::ClipHigh() const { return clip_target_high / (1.0 - gamma); }
 
-Json DdpgConfig::ToJson() const {
-  return Json{{"hidden", hidden},
-              {"actor_lr", actor_lr},
-              {"critic_lr", critic_lr},
-              {"polyak", polyak},
-              {"gamma", gamma},
-              {"action_l2", action_l2},
-              {"clip_target", clip_target},
-              {"clip_target_low", clip_target_low},
-              {"clip_target_high", clip_target_high},
-              {"bc_weight", bc_weight},
-              {"bf16_matmul", bf16_matmul}};
-}
+Json DdpgConfig::ToJson() const { return ConfigToJson(*this); }
 
 DdpgConfig DdpgConfig::FromJson(const Json& j) {
-  if (!j.is_object()) throw Error("ddpg config: expected a JSON object");
   DdpgConfig c;
-  const std::set<std::string> known = {
-      "hidden",    "actor_lr",    "critic_lr",       "polyak",           "gamma",
-      "action_l2", "clip_target", "clip_target_low", "clip_target_high", "bc_weight",
-      "bf16_matmul"};
-  for (const auto& item : j.items()) {
-    if (!known.count(item.key())) throw Error("ddpg config: unknown key '" + item.key() + "'");
-  }
-  // missing keys keep their defaults
-  const std::string where = "ddpg config";
-  if (j.contains("hidden")) c.hidden = JsonGet<std::vector<int>>(j, "hidden", where);
-  if (j.contains("actor_lr")) c.actor_lr = JsonGet<double>(j, "actor_lr", where);
-  if (j.contains("critic_lr")) c.critic_lr = JsonGet<double>(j, "critic_lr", where);
-  if (j.contains("polyak")) c.polyak = JsonGet<double>(j, "polyak", where);
-  if (j.contains("gamma")) c.gamma = JsonGet<double>(j, "gamma", where);
-  if (j.contains("action_l2")) c.action_l2 = JsonGet<double>(j, "action_l2", where);
-  if (j.contains("clip_target")) c.clip_target = JsonGet<bool>(j, "clip_target", where);
-  if (j.contains("clip_target_low"))
-    c.clip_target_low = JsonGet<double>(j, "clip_target_low", where);
-  if (j.contains("clip_target_high")) {
-    c.clip_target_high = JsonGet<double>(j, "clip_target_high", where);
-  }
-  if (j.contains("bc_weight")) c.bc_weight = JsonGet<double>(j, "bc_weight", where);
-  if (j.contains("bf16_matmul")) c.bf16_matmul = JsonGet<bool>(j, "bf16_matmul", where);
+  ConfigFromJson(j, "ddpg config", c);
   c.Validate();
   return c;
 }
@@ -219,40 +182,38 @@ torch::nn::Sequential Ddpg::Critic() const { return impl_->critic; }
 torch::nn::Sequential Ddpg::ActorTarget() const { return impl_->actor_target; }
 torch::nn::Sequential Ddpg::CriticTarget() const { return impl_->critic_target; }
 
-void Ddpg::Save(const std::string& path) {
-  // every network and optimiser under its own key, then a rename over `path`
+namespace {
+
+// the networks of a checkpoint, by archive key
+std::vector<std::pair<const char*, torch::nn::Sequential*>> Networks(Ddpg::Impl& m) {
+  return {{"actor", &m.actor},
+          {"critic", &m.critic},
+          {"actor_target", &m.actor_target},
+          {"critic_target", &m.critic_target}};
+}
+
+std::string Signature(const Ddpg::Impl& m) {
+  return Json{{"module", "ddpg"},
+              {"actor_in", m.actor_in_dim},
+              {"critic_in", m.critic_in_dim},
+              {"action", m.action_dim}}
+      .dump();
+}
+
+}  // namespace
+
+void Ddpg::Save(const std::string& path) const {
+  // every network and optimiser under its own key
   Impl& m = *impl_;
   torch::serialize::OutputArchive archive;
   archive.write("dims", torch::tensor({m.actor_in_dim, m.critic_in_dim, m.action_dim}));
-  const std::pair<const char*, torch::nn::Sequential*> nets[] = {
-      {"actor", &m.actor},
-      {"critic", &m.critic},
-      {"actor_target", &m.actor_target},
-      {"critic_target", &m.critic_target}};
-  for (const auto& [name, net] : nets) {
-    torch::serialize::OutputArchive sub;
-    (*net)->save(sub);
-    archive.write(name, sub);
-  }
-  torch::serialize::OutputArchive actor_opt, critic_opt;
-  m.actor_opt.save(actor_opt);
-  m.critic_opt.save(critic_opt);
-  archive.write("actor_opt", actor_opt);
-  archive.write("critic_opt", critic_opt);
-  const std::filesystem::path target(path);
-  if (!target.parent_path().empty()) std::filesystem::create_directories(target.parent_path());
-  const auto temp = TempSibling(target);
-  try {
-    archive.save_to(temp.string());
-  } catch (const c10::Error& e) {
-    std::filesystem::remove(temp);
-    throw Error(path + ": cannot write ddpg checkpoint (" + e.what_without_backtrace() + ")");
-  }
-  std::filesystem::rename(temp, target);
+  for (const auto& [name, net] : Networks(m)) nn::WriteState(archive, name, **net);
+  nn::WriteState(archive, "actor_opt", m.actor_opt);
+  nn::WriteState(archive, "critic_opt", m.critic_opt);
+  nn::SaveArchive(archive, Signature(m), path);
 }
 
 void Ddpg::Load(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw Error(path + ": ddpg checkpoint missing");
   // load into fresh networks, check every shape, then swap them in
   // (built with the global torch generator saved and restored, so loading draws no numbers)
   std::shared_ptr<Impl> fresh;
@@ -263,9 +224,7 @@ void Ddpg::Load(const std::string& path) {
                                    config_);
     generator.set_state(state);
   }
-  try {
-    torch::serialize::InputArchive archive;
-    archive.load_from(path);
+  nn::LoadArchive(path, "ddpg", Signature(*fresh), [&](torch::serialize::InputArchive& archive) {
     torch::Tensor dims;
     archive.read("dims", dims);
     const auto expected =
@@ -274,18 +233,11 @@ void Ddpg::Load(const std::string& path) {
       throw Error(path + ": ddpg checkpoint dims (actor_in, critic_in, action) differ from " +
                   "this agent's");
     }
-    const std::pair<const char*, torch::nn::Sequential*> nets[] = {
-        {"actor", &fresh->actor},
-        {"critic", &fresh->critic},
-        {"actor_target", &fresh->actor_target},
-        {"critic_target", &fresh->critic_target}};
-    for (const auto& [name, net] : nets) {
+    for (const auto& [name, net] : Networks(*fresh)) {
       // the archive replaces tensors whatever their shape, so compare before and after
       std::vector<std::vector<int64_t>> shapes;
       for (const auto& p : (*net)->parameters()) shapes.push_back(p.sizes().vec());
-      torch::serialize::InputArchive sub;
-      archive.read(name, sub);
-      (*net)->load(sub);
+      nn::ReadState(archive, name, **net);
       const auto params = (*net)->parameters();
       for (size_t i = 0; i < params.size(); ++i) {
         if (params[i].sizes().vec() != shapes[i]) {
@@ -294,14 +246,9 @@ void Ddpg::Load(const std::string& path) {
         }
       }
     }
-    torch::serialize::InputArchive actor_opt, critic_opt;
-    archive.read("actor_opt", actor_opt);
-    archive.read("critic_opt", critic_opt);
-    fresh->actor_opt.load(actor_opt);
-    fresh->critic_opt.load(critic_opt);
-  } catch (const c10::Error& e) {
-    throw Error(path + ": cannot read ddpg checkpoint (" + e.what_without_backtrace() + ")");
-  }
+    nn::ReadState(archive, "actor_opt", fresh->actor_opt);
+    nn::ReadState(archive, "critic_opt", fresh->critic_opt);
+  });
   impl_ = fresh;
 }
 

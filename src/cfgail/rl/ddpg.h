@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "cfgail/core/config_fields.h"
 #include "cfgail/core/json.h"
 #include "cfgail/nn/normaliser.h"
 #include "cfgail/rl/replay_buffer.h"
@@ -30,6 +31,15 @@ struct DdpgConfig {
   // hidden-layer matmuls of the updates in bfloat16 (nn::ForwardBf16; float32 weights, Adam and
   // output layers; speed measured there); rollouts stay float32. Off by default.
   bool bf16_matmul = false;
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& c, Visit&& visit) {
+    visit("hidden", c.hidden), visit("actor_lr", c.actor_lr), visit("critic_lr", c.critic_lr);
+    visit("polyak", c.polyak), visit("gamma", c.gamma), visit("action_l2", c.action_l2);
+    visit("clip_target", c.clip_target), visit("clip_target_low", c.clip_target_low);
+    visit("clip_target_high", c.clip_target_high), visit("bc_weight", c.bc_weight);
+    visit("bf16_matmul", c.bf16_matmul);
+  }
 
   void Validate() const;  // throws Error on a bad value
   double ClipLow() const;   // lower bound of y: clip_target_low / (1 - gamma)
@@ -85,7 +95,7 @@ class Ddpg {
   torch::Tensor Q(const torch::Tensor& critic_in, const torch::Tensor& actions);
 
   // Networks and optimiser states to/from a file; Load throws Error on a shape mismatch.
-  void Save(const std::string& path);
+  void Save(const std::string& path) const;
   void Load(const std::string& path);
 
   const DdpgConfig& Config() const { return config_; }
@@ -95,8 +105,10 @@ class Ddpg {
   torch::nn::Sequential ActorTarget() const;
   torch::nn::Sequential CriticTarget() const;
 
- private:
+ // the networks, targets and optimisers (defined in ddpg.cc)
   struct Impl;
+
+ private:
   std::shared_ptr<Impl> impl_;
   DdpgConfig config_;
 };

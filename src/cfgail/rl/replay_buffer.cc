@@ -27,6 +27,14 @@ void Get(const std::string& in, size_t& pos, T* values, size_t n, const std::str
 
 }  // namespace
 
+int FutureGoalIndex(int t, int horizon, int offset) {
+  if (t < 0 || t >= horizon || offset < 0 || offset >= horizon - t) {
+    throw Error("FutureGoalIndex: offset " + std::to_string(offset) + " of step " +
+                std::to_string(t) + " outside [0, " + std::to_string(horizon - t) + ")");
+  }
+  return t + 1 + offset;
+}
+
 ReplayBuffer::ReplayBuffer(int obs_dim, int goal_dim, int action_dim, int horizon,
                            int capacity_episodes, uint64_t seed)
     : obs_dim_(obs_dim),
@@ -83,11 +91,10 @@ TransitionBatch ReplayBuffer::Sample(int batch_size, double future_p, const Rewa
     // (episode, t) uniform over stored transitions
     const int e = static_cast<int>(rng_.UniformInt(size_));
     const int t = static_cast<int>(rng_.UniformInt(horizon_));
-    // her 'future' as baselines her_sampler: t' = t + 1 + int(U * (T - t)), so t' in [t+1, T]
+    // her 'future' as baselines her_sampler: offset int(U * (T - t)), U in [0, 1)
     int goal_t = -1;
     if (rng_.Uniform01() < future_p) {
-      const int offset = static_cast<int>(rng_.Uniform01() * (horizon_ - t));
-      goal_t = std::min(t + 1 + offset, horizon_);
+      goal_t = FutureGoalIndex(t, horizon_, static_cast<int>(rng_.Uniform01() * (horizon_ - t)));
     }
     const float* ep_obs = EpisodeObs(e);
     const float* ep_ag = EpisodeAchieved(e);

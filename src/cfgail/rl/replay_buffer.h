@@ -15,6 +15,12 @@ namespace cfgail::rl {
 using RewardFn = std::function<void(const float* next_achieved, const float* goal, int n,
                                     float* reward)>;
 
+// HER 'future' relabelling (as baselines' her_sampler): the goal of transition t (of an episode
+// of T steps) becomes the achieved goal ag_{t'} at t' = t + 1 + offset, offset in [0, T - t), so
+// t' in [t+1, T]. Both relabellers use it (the buffer's sampler and the normaliser's update);
+// each draws its offset with its own RNG call, kept as it was so runs keep their numbers.
+int FutureGoalIndex(int t, int horizon, int offset);
+
 // A batch of transitions, row-major float arrays of `size` rows.
 struct TransitionBatch {
   int size = 0;

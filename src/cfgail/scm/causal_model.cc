@@ -6,7 +6,7 @@
 #include <string>
 
 #include "cfgail/core/error.h"
-#include "cfgail/core/files.h"
+#include "cfgail/nn/archive.h"
 #include "cfgail/scm/vae.h"
 
 namespace cfgail::scm {
@@ -33,31 +33,17 @@ void ScmConfig::Validate() const {
   if (updates_per_cycle < 0) {
     fail("updates_per_cycle must be >= 0, got " + std::to_string(updates_per_cycle));
   }
+  if (!(cf_sigma >= 0.0)) fail("cf_sigma must be >= 0, got " + Json(cf_sigma).dump());
+  if (!(cf_per_sample > 0.0 && cf_per_sample <= 64.0)) {
+    fail("cf_per_sample must be in (0, 64], got " + Json(cf_per_sample).dump());
+  }
 }
 
-Json ScmConfig::ToJson() const {
-  return Json{{"u_dim", u_dim},
-              {"m_dim", m_dim},
-              {"hidden", hidden},
-              {"lr", lr},
-              {"kl_weight", kl_weight},
-              {"batch_size", batch_size},
-              {"pretrain_iterations", pretrain_iterations},
-              {"updates_per_cycle", updates_per_cycle}};
-}
+Json ScmConfig::ToJson() const { return ConfigToJson(*this); }
 
 ScmConfig ScmConfig::FromJson(const Json& j) {
-  // missing keys keep their defaults
-  const Json merged = MergeKnownKeys(ScmConfig{}.ToJson(), j, kWhere);
   ScmConfig c;
-  c.u_dim = JsonGet<int>(merged, "u_dim", kWhere);
-  c.m_dim = JsonGet<int>(merged, "m_dim", kWhere);
-  c.hidden = JsonGet<std::vector<int>>(merged, "hidden", kWhere);
-  c.lr = JsonGet<double>(merged, "lr", kWhere);
-  c.kl_weight = JsonGet<double>(merged, "kl_weight", kWhere);
-  c.batch_size = JsonGet<int>(merged, "batch_size", kWhere);
-  c.pretrain_iterations = JsonGet<int>(merged, "pretrain_iterations", kWhere);
-  c.updates_per_cycle = JsonGet<int>(merged, "updates_per_cycle", kWhere);
+  ConfigFromJson(j, kWhere, c);
   c.Validate();
   return c;
 }
@@ -186,61 +172,40 @@ void CausalModel::UpdateInferenceNoise(const torch::Tensor& s, const torch::Tens
 // [u_dim] float32
 torch::Tensor CausalModel::InferenceNoise() const { return impl_->mu_u_star.to(torch::kFloat32); }
 
-void CausalModel::Save(const std::string& path) {
-  // both VAEs, both optimisers and mu_u* in one archive, written to a temp file and renamed
+void CausalModel::Save(const std::string& path) const {
+  // both VAEs, both optimisers and mu_u* in one archive
   Impl& impl = *impl_;
-  torch::serialize::OutputArchive archive, u_vae, m_vae, u_optimiser, m_optimiser;
-  archive.write("signature", c10::IValue(impl.Signature(config_)));
-  impl.u_vae->save(u_vae);
-  impl.m_vae->save(m_vae);
-  impl.u_optimiser.save(u_optimiser);
-  impl.m_optimiser.save(m_optimiser);
-  archive.write("u_vae", u_vae);
-  archive.write("m_vae", m_vae);
-  archive.write("u_optimiser", u_optimiser);
-  archive.write("m_optimiser", m_optimiser);
+  torch::serialize::OutputArchive archive;
+  nn::WriteState(archive, "u_vae", *impl.u_vae);
+  nn::WriteState(archive, "m_vae", *impl.m_vae);
+  nn::WriteState(archive, "u_optimiser", impl.u_optimiser);
+  nn::WriteState(archive, "m_optimiser", impl.m_optimiser);
   archive.write("mu_u_star", impl.mu_u_star);
   archive.write("mu_u_count", torch::tensor(impl.mu_u_count, torch::kInt64));
-  std::string bytes;
-  archive.save_to([&bytes](const void* data, size_t size) {
-    bytes.append(static_cast<const char*>(data), size);
-    return size;
-  });
-  WriteFileAtomic(path, bytes);
+  nn::SaveArchive(archive, impl.Signature(config_), path);
 }
 
 void CausalModel::Load(const std::string& path) {
-  const std::string bytes = ReadFile(path);
   Impl& impl = *impl_;
-  try {
-    torch::serialize::InputArchive archive, u_vae, m_vae, u_optimiser, m_optimiser;
-    archive.load_from(bytes.data(), bytes.size());
-    // the architecture must match before any tensor is read
-    c10::IValue signature;
-    archive.read("signature", signature);
-    const std::string expected = impl.Signature(config_);
-    if (!signature.isString() || signature.toStringRef() != expected) {
-      throw Error(path + ": checkpoint is " +
-                  (signature.isString() ? signature.toStringRef() : "not a causal model") +
-                  ", expected " + expected);
-    }
-    archive.read("u_vae", u_vae);
-    archive.read("m_vae", m_vae);
-    archive.read("u_optimiser", u_optimiser);
-    archive.read("m_optimiser", m_optimiser);
-    impl.u_vae->load(u_vae);
-    impl.m_vae->load(m_vae);
-    impl.u_optimiser.load(u_optimiser);
-    impl.m_optimiser.load(m_optimiser);
-    torch::Tensor mu_u_star, mu_u_count;
-    archive.read("mu_u_star", mu_u_star);
-    archive.read("mu_u_count", mu_u_count);
-    impl.mu_u_star = mu_u_star.to(torch::kFloat64).clone();
-    impl.mu_u_count = mu_u_count.item<int64_t>();
-  } catch (const c10::Error& e) {
-    throw Error(path + ": not a readable causal model checkpoint (" + e.what_without_backtrace() +
-                ")");
-  }
+  nn::LoadArchive(path, "causal model", impl.Signature(config_),
+                  [&impl](torch::serialize::InputArchive& archive) {
+                    nn::ReadState(archive, "u_vae", *impl.u_vae);
+                    nn::ReadState(archive, "m_vae", *impl.m_vae);
+                    nn::ReadState(archive, "u_optimiser", impl.u_optimiser);
+                    nn::ReadState(archive, "m_optimiser", impl.m_optimiser);
+                    torch::Tensor mu_u_star, mu_u_count;
+                    archive.read("mu_u_star", mu_u_star);
+                    archive.read("mu_u_count", mu_u_count);
+                    impl.mu_u_star = mu_u_star.to(torch::kFloat64).clone();
+                    impl.mu_u_count = mu_u_count.item<int64_t>();
+                  });
 }
 
 }  // namespace cfgail::scm
+
+namespace cfgail {
+const std::vector<std::string>& EnumNames<scm::CounterfactualSource>::Get() {
+  static const std::vector<std::string> names = {"policy", "expert"};
+  return names;
+}
+}  // namespace cfgail

@@ -11,9 +11,15 @@
 #include <string>
 #include <vector>
 
+#include "cfgail/core/config_fields.h"
 #include "cfgail/core/json.h"
 
 namespace cfgail::scm {
+
+// Where eq. 8's counterfactuals start from: the policy's (s, g, a) as eq. 8 and Algorithm 1 write
+// (s, g) ~ D_pi ("policy"), or the expert demonstrations as the text of section 4.2 says
+// ("expert").
+enum class CounterfactualSource { kPolicy, kExpert };
 
 struct ScmConfig {
   int u_dim = 8;                         // size of the exogenous noise u
@@ -24,6 +30,19 @@ struct ScmConfig {
   int batch_size = 256;
   int pretrain_iterations = 2000;        // Algorithm 1, n
   int updates_per_cycle = 10;            // finetuning steps per cycle
+  // counterfactuals (eq. 6 and eq. 8's D_pi^cf)
+  double cf_sigma = 0.05;                // std (m) of g' ~ N(g, diag(sigma^2))
+  double cf_per_sample = 1.0;            // counterfactual rows per source row on D's policy side
+  CounterfactualSource cf_source = CounterfactualSource::kPolicy;
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& c, Visit&& visit) {
+    visit("u_dim", c.u_dim), visit("m_dim", c.m_dim), visit("hidden", c.hidden);
+    visit("lr", c.lr), visit("kl_weight", c.kl_weight), visit("batch_size", c.batch_size);
+    visit("pretrain_iterations", c.pretrain_iterations);
+    visit("updates_per_cycle", c.updates_per_cycle), visit("cf_sigma", c.cf_sigma);
+    visit("cf_per_sample", c.cf_per_sample), visit("cf_source", c.cf_source);
+  }
 
   void Validate() const;
   Json ToJson() const;
@@ -66,7 +85,7 @@ class CausalModel {
   void UpdateInferenceNoise(const torch::Tensor& s, const torch::Tensor& g, const torch::Tensor& a);
   torch::Tensor InferenceNoise() const;  // [u_dim]
 
-  void Save(const std::string& path);
+  void Save(const std::string& path) const;
   void Load(const std::string& path);
   const ScmConfig& Config() const { return config_; }
 
@@ -77,3 +96,10 @@ class CausalModel {
 };
 
 }  // namespace cfgail::scm
+
+namespace cfgail {
+template <>
+struct EnumNames<scm::CounterfactualSource> {
+  static const std::vector<std::string>& Get();  // "policy", "expert"
+};
+}  // namespace cfgail

@@ -1,13 +1,11 @@
-// Agent: the learnable parts of one run and Algorithm 1's update step. It owns the observation
-// and goal normalisers, DDPG (actor and critic), and for the imitation methods the discriminator
-// D(s, g, a) and for cf-goalgail the causal model (two VAEs). Acting and learning both go
-// through here, so the trainer, the evaluator and the benchmarks share one code path.
-// LibTorch types stay behind the pimpl: none appears in this interface (config.h still brings
-// the torch headers in, through the module configs it holds).
+// Agent: the learnable parts of one run (the method's Learner of methods.h: normalisers, DDPG,
+// and D and the causal model where the method has them) and Algorithm 1's steps on them. Acting
+// and learning both go through here, so the trainer, the evaluator and the benchmarks share one
+// code path. LibTorch types stay behind the pimpl: none appears in this interface (config.h
+// still brings the torch headers in, through the module configs it holds).
 #pragma once
 
 #include <filesystem>
-#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -52,7 +50,10 @@ struct RewardSamples {
 struct CounterfactualQuality {
   double cf = 0.0, plain = 0.0, random = 0.0;
   int rows = 0;
+  bool abducted = false;  // cf differs from plain (the method has an SCM)
 };
+
+class Learner;
 
 class Agent {
  public:
@@ -67,28 +68,31 @@ class Agent {
   // The deterministic policy: obs -> action, pi(s, g) or pi(e_m(s, g, mu_u*)) (eq. 9-10).
   expert::Policy& Policy();
 
-  // Algorithm 1, SCM pretraining on the demos: n iterations of eq. 4 and eq. 5.
-  Metrics PretrainScm(rl::ReplayBuffer& expert);
-  // One cycle of Algorithm 1 after the rollouts: SCM finetuning on D_E u D_pi, D updates on
-  // eq. 7 / eq. 8, DDPG updates on eq. 9-10, target update. `expert` is null for her.
-  Metrics TrainCycle(rl::ReplayBuffer& policy, rl::ReplayBuffer* expert, Rng& rng);
-  // The cycle's D updates alone (eq. 7, or eq. 8 with counterfactuals from `rng`), at D's own
-  // config: batch size, updates per cycle, relabelling share. Empty metrics for her.
-  Metrics UpdateDiscriminator(rl::ReplayBuffer& policy, rl::ReplayBuffer& expert, Rng& rng);
+  // Algorithm 1's steps (train/algorithm.cc calls them in order). `expert` is null for her, and
+  // the steps that need demonstrations then do nothing; an imitation method without them is an
+  // Error.
+  // SCM pretraining on the demos: n iterations of eq. 4 and eq. 5.
+  Metrics PretrainScm(rl::ReplayBuffer* expert);
+  // SCM finetuning on D_E u D_pi (section 4.1, eq. 4-5).
+  Metrics FinetuneScm(rl::ReplayBuffer& policy, rl::ReplayBuffer* expert);
+  // The reward update: D on eq. 7, or on eq. 8 with counterfactuals drawn from `rng`, at D's own
+  // config (batch size, updates per cycle, relabelling share).
+  Metrics UpdateDiscriminator(rl::ReplayBuffer& policy, rl::ReplayBuffer* expert, Rng& rng);
+  // The policy update: DDPG on eq. 9 (critic) and eq. 10 (actor), then the targets.
+  Metrics UpdatePolicy(rl::ReplayBuffer& policy, rl::ReplayBuffer* expert);
   // A freshly initialised D (torch's global RNG) with `config` in place of the current one;
   // throws Error for her.
   void ResetDiscriminator(const gail::DiscriminatorConfig& config);
 
+  // Probes (train/probes.cc), written to progress.csv and rewards/ once per epoch.
   // D on `rows` fresh relabelled rows of each side (empty for her).
   RewardSamples SampleRewards(rl::ReplayBuffer& policy, rl::ReplayBuffer& expert, int rows,
                               Rng& rng);
-  // D along one episode with its own goal: [T].
+  // D along one episode with its own goal: [T] (empty for her).
   std::vector<float> EpisodeRewards(const data::Episode& episode);
-  // Counterfactual quality on `rows` expert rows; expert_action(obs with goal g') gives the
-  // truth. Distances use the first `compared_dims` action dims (3 where the gripper is blocked).
-  CounterfactualQuality MeasureCounterfactuals(
-      rl::ReplayBuffer& expert, int rows, Rng& rng, int compared_dims,
-      const std::function<std::vector<double>(const env::GoalObservation&)>& expert_action);
+  // Counterfactual quality on `rows` expert rows against the task's scripted expert, whose true
+  // action for (s, g') is expert::ExpertAction; distances over expert::ComparedActionDims.
+  CounterfactualQuality MeasureCounterfactuals(rl::ReplayBuffer& expert, int rows, Rng& rng);
 
   // Every learnable state (networks, optimisers, normalisers) to/from files in `dir`.
   void Save(const std::filesystem::path& dir) const;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "cfgail/core/config_fields.h"
 #include "cfgail/core/json.h"
 #include "cfgail/gail/discriminator.h"
 #include "cfgail/nn/normaliser.h"
@@ -15,11 +16,15 @@
 
 namespace cfgail::train {
 
-// The training methods of `--method`.
+// The training methods of `--method`: "her", "goalgail", "cf-goalgail".
 enum class Method { kHer, kGoalGail, kCfGoalGail };
-Method ParseMethod(const std::string& name);  // "her", "goalgail", "cf-goalgail"
+Method ParseMethod(const std::string& name);  // Error naming the known methods otherwise
 std::string MethodName(Method method);
 const std::vector<std::string>& MethodNames();
+
+// The actor's input for cf-goalgail: pi(s, g, m) as eq. 8-9 write it ("state-goal-motivator"),
+// or m alone as the text of section 4.3 says ("motivator"); m = e_m(s, g, mu_u*).
+enum class PolicyInput { kStateGoalMotivator, kMotivator };
 
 // The discriminator defaults of GoalGAIL: the gradient penalty with lambda 10 and 20 batches of
 // 256 per cycle.
@@ -34,7 +39,7 @@ inline gail::DiscriminatorConfig GoalGailDiscriminator() {
 // baselines HER settings (DESIGN.md "Methods").
 struct TrainConfig {
   std::string env = "FetchPush";
-  std::string method = "cf-goalgail";
+  Method method = Method::kCfGoalGail;
   uint64_t seed = 0;
   int threads = 1;                 // LibTorch threads of this process
 
@@ -59,17 +64,12 @@ struct TrainConfig {
   // (relabelled) goal is reached and a gradient penalty on D. The paper writes r = D: with the
   // stop on success a positive reward teaches the agent to avoid the goal, and without it D
   // alone did not learn FetchReach here (see results/), so `d` is an option, not the default.
-  std::string reward = "log-d";    // D -> reward transform: d | log-d | neg-log-1m-d
+  gail::RewardTransform reward = gail::RewardTransform::kLogProb;  // d | log-d | neg-log-1m-d
   int expert_mix = 0;              // expert transitions appended to each DDPG batch
   bool stop_bootstrap_on_success = true;  // y = r where the (relabelled) goal is reached
 
-  // the paper's method (cf-goalgail)
-  double cf_sigma = 0.05;          // std (m) of g' ~ N(g, diag(sigma^2)), eq. 8
-  double cf_per_sample = 1.0;      // counterfactual rows per policy row on D's policy side
-  std::string cf_source = "policy";  // policy (Algorithm 1) | expert (section 4.2)
-  // the actor's input: pi(s, g, m) as eq. 8-9 write it (state-goal-motivator), or m alone as the
-  // text of section 4.3 says (motivator); m = e_m(s, g, mu_u*)
-  std::string policy_input = "state-goal-motivator";
+  // the paper's method (cf-goalgail); its counterfactual keys are the SCM's (scm.cf_*)
+  PolicyInput policy_input = PolicyInput::kStateGoalMotivator;
 
   // logging
   int reward_samples = 512;        // D samples per side written to rewards/epoch_<k>.csv
@@ -80,17 +80,45 @@ struct TrainConfig {
   gail::DiscriminatorConfig discriminator = GoalGailDiscriminator();
   scm::ScmConfig scm;
 
+  // every field once: ToJson and FromJson follow from this list
+  template <typename Self, typename Visit>
+  static void Fields(Self& c, Visit&& visit) {
+    visit("env", c.env), visit("method", c.method), visit("seed", c.seed);
+    visit("threads", c.threads), visit("epochs", c.epochs), visit("cycles", c.cycles);
+    visit("episodes_per_cycle", c.episodes_per_cycle);
+    visit("updates_per_cycle", c.updates_per_cycle), visit("batch_size", c.batch_size);
+    visit("test_episodes", c.test_episodes), visit("buffer_episodes", c.buffer_episodes);
+    visit("noise_eps", c.noise_eps), visit("random_eps", c.random_eps);
+    visit("future_p", c.future_p), visit("demos", c.demos), visit("num_demos", c.num_demos);
+    visit("reward", c.reward), visit("expert_mix", c.expert_mix);
+    visit("stop_bootstrap_on_success", c.stop_bootstrap_on_success);
+    visit("policy_input", c.policy_input), visit("reward_samples", c.reward_samples);
+    visit("trajectory_epochs", c.trajectory_epochs), visit("normaliser", c.normaliser);
+    visit("ddpg", c.ddpg), visit("discriminator", c.discriminator), visit("scm", c.scm);
+  }
+
   // Throws Error naming the key and the expected value.
   void Validate() const;
-  Json ToJson() const;
-  // Missing keys keep their defaults; unknown keys are errors.
+  Json ToJson() const { return ConfigToJson(*this); }
+  // Missing keys keep their defaults; unknown keys are errors. The top-level cf_sigma,
+  // cf_per_sample and cf_source of configs written before they moved into scm are read there.
   static TrainConfig FromJson(const Json& j);
-  Method GetMethod() const { return ParseMethod(method); }
-  bool UsesDemos() const { return GetMethod() != Method::kHer; }
-  bool PolicyOnMotivatorOnly() const { return policy_input == "motivator"; }
+  bool UsesDemos() const { return method != Method::kHer; }
+  bool PolicyOnMotivatorOnly() const { return policy_input == PolicyInput::kMotivator; }
 };
 
 // Applies "a.b=value" (value parsed as JSON, else taken as a string) to a config JSON object.
 void ApplyOverride(Json& config, const std::string& assignment);
 
 }  // namespace cfgail::train
+
+namespace cfgail {
+template <>
+struct EnumNames<train::Method> {
+  static const std::vector<std::string>& Get() { return train::MethodNames(); }
+};
+template <>
+struct EnumNames<train::PolicyInput> {
+  static const std::vector<std::string>& Get();
+};
+}  // namespace cfgail

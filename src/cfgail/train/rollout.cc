@@ -54,6 +54,33 @@ std::vector<data::Episode> RunEpisodes(env::GoalEnv& env, expert::Policy& policy
   return episodes;
 }
 
+Demos RecordDemos(env::GoalEnv& env, int count, uint64_t seed,
+                  const std::function<void(int done, const data::Episode&)>& on_episode) {
+  const std::unique_ptr<expert::Policy> expert = expert::MakeExpert(env);
+  Demos demos;
+  demos.info = DatasetInfoFor(env, expert->Name());
+  demos.episodes.reserve(count);
+  for (int i = 0; i < count; ++i) {
+    demos.episodes.push_back(RunEpisode(env, *expert, SplitSeed(seed, i)));
+    if (on_episode) on_episode(i + 1, demos.episodes.back());
+  }
+  return demos;
+}
+
+void StoreEpisode(const data::Episode& episode, rl::ReplayBuffer& buffer) {
+  const int steps = episode.Steps();
+  auto to_float = [](const std::vector<double>& v, size_t count) {
+    return std::vector<float>(v.begin(), v.begin() + static_cast<long>(count));
+  };
+  const std::vector<float> obs = to_float(episode.observations, episode.observations.size());
+  const std::vector<float> achieved = to_float(episode.achieved_goals, episode.achieved_goals.size());
+  // the goal of step t is the desired goal observed before it, rows 0..T-1
+  const std::vector<float> goals =
+      to_float(episode.desired_goals, static_cast<size_t>(steps) * episode.goal_dim);
+  const std::vector<float> actions = to_float(episode.actions, episode.actions.size());
+  buffer.StoreEpisode(obs.data(), achieved.data(), goals.data(), actions.data());
+}
+
 data::DatasetInfo DatasetInfoFor(const env::GoalEnv& env, const std::string& algorithm) {
   data::DatasetInfo info;
   info.dataset_id = "cfgail/" + env.Name() + "/" + algorithm + "-v0";

@@ -1,8 +1,10 @@
 // Rollouts: run a Policy in a GoalEnv and record the episode (the recorder of demos and the
-// evaluator of trained policies), and the exploration wrapper used while training.
+// evaluator of trained policies), the exploration wrapper used while training, and the episode
+// -> replay buffer conversion.
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "cfgail/core/rng.h"
@@ -10,6 +12,7 @@
 #include "cfgail/data/minari_dataset.h"
 #include "cfgail/env/goal_env.h"
 #include "cfgail/expert/policy.h"
+#include "cfgail/rl/replay_buffer.h"
 
 namespace cfgail::train {
 
@@ -19,6 +22,20 @@ data::Episode RunEpisode(env::GoalEnv& env, expert::Policy& policy, uint64_t see
 // Runs `count` episodes with seeds SplitSeed(seed, i), i = 0..count-1.
 std::vector<data::Episode> RunEpisodes(env::GoalEnv& env, expert::Policy& policy, int count,
                                        uint64_t seed);
+
+// Demonstrations: episodes of the task's scripted expert and the metadata to store them with.
+struct Demos {
+  std::vector<data::Episode> episodes;
+  data::DatasetInfo info;
+};
+// Records `count` episodes of env's scripted expert (expert::MakeExpert), episode i reset with
+// SplitSeed(seed, i); `on_episode(i + 1, episode)` after each (e.g. a progress line). Used by the
+// trainer (a run's own demos) and `cfgail demos`.
+Demos RecordDemos(env::GoalEnv& env, int count, uint64_t seed,
+                  const std::function<void(int done, const data::Episode&)>& on_episode = {});
+
+// Stores one recorded episode in a replay buffer (float32 rows).
+void StoreEpisode(const data::Episode& episode, rl::ReplayBuffer& buffer);
 
 // Dataset metadata for episodes of `env` recorded by the policy named `algorithm`.
 data::DatasetInfo DatasetInfoFor(const env::GoalEnv& env, const std::string& algorithm);

@@ -57,12 +57,12 @@ Json EvaluateRun(const fs::path& run_dir, int episodes, uint64_t seed, bool writ
   const std::vector<data::Episode> tests = trainer->TestEpisodes(episodes, seed);
   Json result = {{"run", run_dir.string()},
                  {"env", trainer->Config().env},
-                 {"method", trainer->Config().method},
+                 {"method", MethodName(trainer->Config().method)},
                  {"epoch", trainer->EpochsDone()},
                  {"episodes", episodes},
                  {"seed", seed},
                  {"success_rate", SuccessRate(tests)}};
-  if (write_rewards && trainer->Config().GetMethod() != Method::kHer) {
+  if (write_rewards && trainer->Config().UsesDemos()) {
     std::vector<std::vector<float>> rewards;
     for (const data::Episode& e : tests) rewards.push_back(trainer->EpisodeRewards(e));
     WriteEvalRewards(run_dir / "eval_rewards.csv", tests, rewards);
@@ -96,7 +96,7 @@ Json RefitRun(const fs::path& run_dir, const fs::path& out_dir, const RefitOptio
   fs::create_directories(out_dir);
   Json result = {{"run", run_dir.string()},
                  {"env", trainer->Config().env},
-                 {"method", trainer->Config().method},
+                 {"method", MethodName(trainer->Config().method)},
                  {"epoch", trainer->EpochsDone()},
                  {"discriminator", config.discriminator.ToJson()},
                  {"cycles", options.cycles},

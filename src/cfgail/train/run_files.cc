@@ -10,20 +10,6 @@
 
 namespace cfgail::train {
 
-void StoreEpisode(const data::Episode& episode, rl::ReplayBuffer& buffer) {
-  const int steps = episode.Steps();
-  auto to_float = [](const std::vector<double>& v, size_t count) {
-    return std::vector<float>(v.begin(), v.begin() + static_cast<long>(count));
-  };
-  const std::vector<float> obs = to_float(episode.observations, episode.observations.size());
-  const std::vector<float> achieved = to_float(episode.achieved_goals, episode.achieved_goals.size());
-  // the goal of step t is the desired goal observed before it, rows 0..T-1
-  const std::vector<float> goals =
-      to_float(episode.desired_goals, static_cast<size_t>(steps) * episode.goal_dim);
-  const std::vector<float> actions = to_float(episode.actions, episode.actions.size());
-  buffer.StoreEpisode(obs.data(), achieved.data(), goals.data(), actions.data());
-}
-
 void WriteCsv(const std::filesystem::path& path, const std::vector<std::string>& columns,
               const std::vector<Metrics>& rows) {
   std::ostringstream out;

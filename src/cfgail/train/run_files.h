@@ -1,5 +1,5 @@
-// Files of a run directory other than checkpoints: progress.csv rows, the reward CSVs behind
-// the paper's Fig. 5 and Fig. 6, and episode <-> replay-buffer conversion.
+// Files of a run directory other than checkpoints: progress.csv rows and the reward CSVs behind
+// the paper's Fig. 5 and Fig. 6.
 #pragma once
 
 #include <filesystem>
@@ -12,9 +12,6 @@
 #include "cfgail/train/agent.h"
 
 namespace cfgail::train {
-
-// Stores one recorded episode in a replay buffer (float32 rows).
-void StoreEpisode(const data::Episode& episode, rl::ReplayBuffer& buffer);
 
 // Writes `rows` (one metrics map per epoch) as CSV with `columns` in order; a missing value is
 // an empty cell. Atomic.

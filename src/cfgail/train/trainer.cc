@@ -20,31 +20,14 @@
 #include "cfgail/nn/mlp.h"
 #include "cfgail/rl/replay_buffer.h"
 #include "cfgail/train/agent.h"
+#include "cfgail/train/algorithm.h"
 #include "cfgail/train/build_commit.h"
 #include "cfgail/train/rollout.h"
 #include "cfgail/train/run_files.h"
 
-#ifndef CFGAIL_GIT_COMMIT
-#define CFGAIL_GIT_COMMIT "unknown"
-#endif
-
 namespace cfgail::train {
 namespace fs = std::filesystem;
 namespace {
-
-// one stream of the run seed per component, so each RNG is independent and reproducible
-enum SeedStream : uint64_t {
-  kTorchSeed = 1,
-  kTrainEpisodes,
-  kExploration,
-  kPolicyBuffer,
-  kExpertBuffer,
-  kDemoEpisodes,
-  kTestEpisodes,
-  kCounterfactuals,
-  kNormaliser,
-  kLogging,
-};
 
 // the entries of dir, none when it does not exist
 std::vector<fs::path> Entries(const fs::path& dir) {
@@ -81,12 +64,6 @@ torch::Tensor FromHex(const std::string& hex) {
   return t;
 }
 
-std::string FormatRate(double rate) {
-  char buf[16];
-  std::snprintf(buf, sizeof(buf), "%.2f", rate);
-  return buf;
-}
-
 }  // namespace
 
 const std::vector<std::string>& ProgressColumns() {
@@ -100,58 +77,50 @@ const std::vector<std::string>& ProgressColumns() {
   return columns;
 }
 
-struct Trainer::Impl {
-  TrainConfig config;
-  fs::path run_dir;
-  std::unique_ptr<env::GoalEnv> env;
-  std::unique_ptr<expert::Policy> expert;
-  std::vector<data::Episode> demos;
-  std::unique_ptr<Agent> agent;
-  std::unique_ptr<rl::ReplayBuffer> buffer, expert_buffer;
-  Rng explore_rng, cf_rng, norm_rng, log_rng;
-  int epoch = 0;
-  long episodes = 0, env_steps = 0;
-  double wall_s = 0.0;
-  std::vector<Metrics> rows;
+RunState::RunState(const TrainConfig& c)
+    : config(c),
+      explore_rng(SplitSeed(c.seed, kExploration)),
+      cf_rng(SplitSeed(c.seed, kCounterfactuals)),
+      norm_rng(SplitSeed(c.seed, kNormaliser)),
+      log_rng(SplitSeed(c.seed, kLogging)) {
+  config.Validate();
+  nn::SetNumThreads(config.threads);  // LibTorch's and OpenBLAS's own pool
+  torch::manual_seed(SplitSeed(config.seed, kTorchSeed));
+  env = env::MakeEnv(config.env);
+  const AgentDims dims{env->ObsDim(), env->GoalDim(), env->ActionDim()};
+  const env::GoalEnv* env_ptr = env.get();
+  // HER's reward for relabelled goals: the environment's own ComputeReward
+  rl::RewardFn reward = [env_ptr](const float* achieved, const float* goal, int n, float* out) {
+    const int gd = env_ptr->GoalDim();
+    std::vector<double> a(achieved, achieved + n * gd), g(goal, goal + n * gd), r(n);
+    env_ptr->ComputeReward(a.data(), g.data(), n, r.data());
+    for (int i = 0; i < n; ++i) out[i] = static_cast<float>(r[i]);
+  };
+  agent = std::make_unique<Agent>(config, dims, reward);
+  buffer = std::make_unique<rl::ReplayBuffer>(dims.obs, dims.goal, dims.action,
+                                              env->MaxEpisodeSteps(), config.buffer_episodes,
+                                              SplitSeed(config.seed, kPolicyBuffer));
+}
 
-  explicit Impl(const TrainConfig& c, fs::path dir)
-      : config(c),
-        run_dir(std::move(dir)),
-        explore_rng(SplitSeed(c.seed, kExploration)),
-        cf_rng(SplitSeed(c.seed, kCounterfactuals)),
-        norm_rng(SplitSeed(c.seed, kNormaliser)),
-        log_rng(SplitSeed(c.seed, kLogging)) {
-    config.Validate();
-    nn::SetNumThreads(config.threads);  // LibTorch's and OpenBLAS's own pool
-    torch::manual_seed(SplitSeed(config.seed, kTorchSeed));
-    env = env::MakeEnv(config.env);
-    expert = expert::MakeExpert(*env);
-    const AgentDims dims{env->ObsDim(), env->GoalDim(), env->ActionDim()};
-    const env::GoalEnv* env_ptr = env.get();
-    // HER's reward for relabelled goals: the environment's own ComputeReward
-    rl::RewardFn reward = [env_ptr](const float* achieved, const float* goal, int n, float* out) {
-      const int gd = env_ptr->GoalDim();
-      std::vector<double> a(achieved, achieved + n * gd), g(goal, goal + n * gd), r(n);
-      env_ptr->ComputeReward(a.data(), g.data(), n, r.data());
-      for (int i = 0; i < n; ++i) out[i] = static_cast<float>(r[i]);
-    };
-    agent = std::make_unique<Agent>(config, dims, reward);
-    buffer = std::make_unique<rl::ReplayBuffer>(dims.obs, dims.goal, dims.action,
-                                                env->MaxEpisodeSteps(), config.buffer_episodes,
-                                                SplitSeed(config.seed, kPolicyBuffer));
-  }
+struct Trainer::Impl : RunState {
+  fs::path run_dir;
+
+  Impl(const TrainConfig& c, fs::path dir) : RunState(c), run_dir(std::move(dir)) {}
 
   fs::path DemosDir() const { return run_dir / "demos"; }
 
   // the demonstrations: recorded with the task's expert, or read from config.demos
   void PrepareDemos() {
+    train::Demos recorded;
     if (config.demos.empty()) {
-      demos = RunEpisodes(*env, *expert, config.num_demos, SplitSeed(config.seed, kDemoEpisodes));
+      recorded = RecordDemos(*env, config.num_demos, SplitSeed(config.seed, kDemoEpisodes));
     } else {
-      demos = data::ReadDataset(config.demos, config.env).episodes;
-      config.num_demos = static_cast<int>(demos.size());
+      recorded.episodes = data::ReadDataset(config.demos, config.env).episodes;
+      recorded.info = DatasetInfoFor(*env, expert::MakeExpert(*env)->Name());
+      config.num_demos = static_cast<int>(recorded.episodes.size());
     }
-    data::WriteDataset(DemosDir(), DatasetInfoFor(*env, expert->Name()), demos);
+    demos = recorded.episodes;
+    data::WriteDataset(DemosDir(), recorded.info, demos);
   }
 
   // the expert buffer, relabelled like policy data; demos also seed the normalisers
@@ -182,6 +151,7 @@ struct Trainer::Impl {
     for (const Metrics& r : rows) rows_json.push_back(r);
     const Json state = {
         {"epoch", epoch}, {"episodes", episodes}, {"env_steps", env_steps}, {"wall_s", wall_s},
+        {"scm_pretrained", scm_pretrained},
         {"explore_rng", explore_rng.State()}, {"cf_rng", cf_rng.State()},
         {"norm_rng", norm_rng.State()}, {"log_rng", log_rng.State()},
         {"torch_rng", ToHex(at::detail::getDefaultCPUGenerator().get_state())},
@@ -201,6 +171,8 @@ struct Trainer::Impl {
     episodes = JsonGet<long>(state, "episodes", where);
     env_steps = JsonGet<long>(state, "env_steps", where);
     wall_s = JsonGet<double>(state, "wall_s", where);
+    // checkpoints from before this key were all written after the pretraining
+    scm_pretrained = state.value("scm_pretrained", true);
     explore_rng.SetState(JsonGet<std::string>(state, "explore_rng", where));
     cf_rng.SetState(JsonGet<std::string>(state, "cf_rng", where));
     norm_rng.SetState(JsonGet<std::string>(state, "norm_rng", where));
@@ -247,57 +219,21 @@ struct Trainer::Impl {
           run_dir / "rewards" / ("trajectories_epoch_" + std::to_string(epoch) + ".csv"), by_kind);
     }
     // counterfactual quality against the scripted expert (its Slide rule is the plain striker)
-    const int compared_dims = config.env == "FetchPickAndPlace" ? 4 : 3;
-    const CounterfactualQuality q = agent->MeasureCounterfactuals(
-        *expert_buffer, config.reward_samples, log_rng, compared_dims,
-        [this](const env::GoalObservation& obs) { return expert::ExpertAction(config.env, obs); });
-    if (config.GetMethod() == Method::kCfGoalGail) row["cf/err_cf"] = q.cf;
+    const CounterfactualQuality q =
+        agent->MeasureCounterfactuals(*expert_buffer, config.reward_samples, log_rng);
+    if (q.abducted) row["cf/err_cf"] = q.cf;
     row["cf/err_plain"] = q.plain;
     row["cf/err_random"] = q.random;
   }
 
-  void RunEpoch(ProgressLine* progress, long cycles_before) {
-    ExplorationPolicy explorer(agent->Policy(), config.noise_eps, config.random_eps, explore_rng);
-    const auto start = std::chrono::steady_clock::now();
-    double update_s = 0.0;
-    int train_successes = 0;
-    MetricMeans means;
-    ++epoch;
-    for (int cycle = 0; cycle < config.cycles; ++cycle) {
-      // interaction with the environment (Algorithm 1), then the cycle's updates
-      for (int k = 0; k < config.episodes_per_cycle; ++k) {
-        const data::Episode e = RunEpisode(
-            *env, explorer, SplitSeed(SplitSeed(config.seed, kTrainEpisodes), episodes++));
-        StoreEpisode(e, *buffer);
-        agent->UpdateNormalisers(e, norm_rng);
-        env_steps += e.Steps();
-        train_successes += e.FinalSuccess();
-      }
-      const auto update_start = std::chrono::steady_clock::now();
-      means.Add(agent->TrainCycle(*buffer, expert_buffer.get(), cf_rng));
-      update_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - update_start)
-                      .count();
-      const double ups = (cycle + 1) * config.updates_per_cycle / std::max(update_s, 1e-9);
-      char extra[160];
-      std::snprintf(extra, sizeof(extra), "epoch %d/%d  env steps %ld  %.0f updates/s  success %s",
-                    epoch, config.epochs, env_steps, ups,
-                    rows.empty() ? "-" : FormatRate(rows.back().at("test/success_rate")).c_str());
-      if (progress) progress->Update(cycles_before + cycle + 1, extra);
-    }
-    Metrics row = means.Means();
-    row["epoch"] = epoch;
-    row["episodes"] = static_cast<double>(episodes);
-    row["env_steps"] = static_cast<double>(env_steps);
-    row["train/success_rate"] =
-        static_cast<double>(train_successes) / (config.cycles * config.episodes_per_cycle);
-    row["time/updates_per_s"] = config.cycles * config.updates_per_cycle / std::max(update_s, 1e-9);
-    EvaluateEpoch(row);
-    wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    row["wall_s"] = wall_s;
-    rows.push_back(row);
-    // checkpoint first: progress.csv never shows an epoch a resume would not have
-    SaveCheckpoint();
-    WriteCsv(run_dir / "progress.csv", ProgressColumns(), rows);
+  // after each epoch of Algorithm 1: checkpoint first, so progress.csv never shows an epoch a
+  // resume would not have
+  EpochEnd Hooks() {
+    return {[this](Metrics& row) { EvaluateEpoch(row); },
+            [this] {
+              SaveCheckpoint();
+              WriteCsv(run_dir / "progress.csv", ProgressColumns(), rows);
+            }};
   }
 };
 
@@ -319,15 +255,15 @@ std::unique_ptr<Trainer> Trainer::Create(const TrainConfig& config, const fs::pa
     if (impl->config.UsesDemos()) {
       impl->PrepareDemos();
       impl->LoadExpertBuffer(true);
-      // Algorithm 1: SCM pretraining on D_E
-      impl->agent->PretrainScm(*impl->expert_buffer);
     }
-    WriteJsonFile(run_dir / "config.json", impl->config.ToJson());
+    // the first checkpoint before config.json: a directory with config.json is a run that
+    // --resume can open
+    impl->SaveCheckpoint();
+    WriteCsv(run_dir / "progress.csv", ProgressColumns(), {});
     WriteJsonFile(run_dir / "run.json", Json{{"commit", BuildCommit()},
                                              {"command", command},
                                              {"blas_core", nn::BlasCore()}});
-    impl->SaveCheckpoint();
-    WriteCsv(run_dir / "progress.csv", ProgressColumns(), {});
+    WriteJsonFile(run_dir / "config.json", impl->config.ToJson());
   } catch (...) {
     std::error_code ignored;
     for (const fs::path& p : Entries(run_dir)) {
@@ -380,10 +316,7 @@ void Trainer::Train(int stop_after, bool quiet) {
   Impl& t = *impl_;
   const int last = stop_after > 0 ? std::min(t.config.epochs, t.epoch + stop_after) : t.config.epochs;
   ProgressLine progress("cycle", static_cast<long>(last - t.epoch) * t.config.cycles);
-  const int first = t.epoch;
-  while (t.epoch < last) {
-    t.RunEpoch(quiet ? nullptr : &progress, static_cast<long>(t.epoch - first) * t.config.cycles);
-  }
+  RunAlgorithm1(t, last, t.Hooks(), quiet ? nullptr : &progress);
   if (!quiet) progress.Finish();
 }
 
@@ -411,7 +344,8 @@ Metrics Trainer::RefitDiscriminator(const gail::DiscriminatorConfig& config, int
                                     uint64_t seed) {
   Impl& t = *impl_;
   if (!t.expert_buffer) {
-    throw Error(t.run_dir.string() + ": method " + t.config.method + " has no discriminator to refit");
+    throw Error(t.run_dir.string() + ": method " + MethodName(t.config.method) +
+                " has no discriminator to refit");
   }
   if (cycles <= 0) throw Error("refit cycles must be positive, got " + std::to_string(cycles));
   torch::manual_seed(SplitSeed(seed, kTorchSeed));
@@ -421,7 +355,7 @@ Metrics Trainer::RefitDiscriminator(const gail::DiscriminatorConfig& config, int
   t.agent->ResetDiscriminator(config);
   Metrics last;
   for (int k = 0; k < cycles; ++k) {
-    last = t.agent->UpdateDiscriminator(*t.buffer, *t.expert_buffer, cf_rng);
+    last = t.agent->UpdateDiscriminator(*t.buffer, t.expert_buffer.get(), cf_rng);
   }
   return last;
 }

@@ -1,0 +1,30 @@
+// gail: the batch of eq. 8, D's two sides for one update. The expert side holds expert tuples
+// (s, g, a) ~ D_E; the policy side the policy's tuples (s, g, a) ~ D_pi, then eq. 8's
+// counterfactual rows D_pi^cf (made by scm/counterfactuals.h, absent for GoalGAIL's eq. 7), then
+// goal-mismatched expert rows (discriminator.mismatch_p, beyond the paper). Includes LibTorch.
+#pragma once
+
+#include <torch/torch.h>
+
+namespace cfgail::gail {
+
+// (s, g, a) rows of one side, normalised: s [B, obs], g [B, goal], a [B, action].
+struct Tuples {
+  torch::Tensor s, g, a;
+};
+
+// D's input (s, g, a) joined: [B, obs + goal + action].
+torch::Tensor JoinTuples(const Tuples& rows);
+
+// The two sides of eq. 8.
+struct DiscriminatorBatch {
+  torch::Tensor expert_in;  // [E, obs + goal + action]
+  torch::Tensor policy_in;  // [P + C + M, obs + goal + action]
+};
+
+// Expert side: `expert`. Policy side: `policy` [P rows], `counterfactual_in` [C, obs + goal +
+// action] when defined, and MismatchedGoalRows(expert, mismatch_p) [M rows] when mismatch_p > 0.
+DiscriminatorBatch AssembleBatch(const Tuples& expert, const Tuples& policy,
+                                 const torch::Tensor& counterfactual_in, double mismatch_p);
+
+}  // namespace cfgail::gail

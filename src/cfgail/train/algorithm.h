@@ -1,0 +1,25 @@
+// train: Algorithm 1 of the paper in one function; her and goalgail run it too, their Learner
+// leaving out the steps they do not have (methods.h).
+#pragma once
+
+#include <functional>
+
+#include "cfgail/core/progress.h"
+#include "cfgail/train/run_state.h"
+
+namespace cfgail::train {
+
+// What the caller does at the end of each epoch (train/trainer.cc).
+struct EpochEnd {
+  // completes the epoch's progress row with the test episodes and probes
+  std::function<void(Metrics& row)> evaluate;
+  // writes the checkpoint and the logs of run.rows
+  std::function<void()> save;
+};
+
+// Runs Algorithm 1 on `run` from its current epoch up to `last_epoch`. Each epoch's row (mean
+// losses, counters, train success, updates/s, then `end.evaluate`'s columns and the wall time)
+// is appended to run.rows before `end.save`. `progress` (may be null) shows the cycles.
+void RunAlgorithm1(RunState& run, int last_epoch, const EpochEnd& end, ProgressLine* progress);
+
+}  // namespace cfgail::train

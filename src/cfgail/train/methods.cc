@@ -1,0 +1,352 @@
+#include "cfgail/train/methods.h"
+
+#include <functional>
+#include <map>
+
+#include "cfgail/core/error.h"
+#include "cfgail/core/json.h"
+
+namespace cfgail::train {
+namespace {
+
+// [n, d] float tensor copied from a row-major array
+torch::Tensor ToTensor(const float* data, int n, int d) {
+  return torch::from_blob(const_cast<float*>(data), {n, d}, torch::kFloat32).clone();
+}
+
+// normalised copy of n rows of a row-major array
+torch::Tensor Normalised(const nn::Normaliser& norm, const std::vector<float>& raw, int n) {
+  std::vector<float> out(raw.size());
+  norm.Normalise(raw.data(), n, out.data());
+  return ToTensor(out.data(), n, norm.Dim());
+}
+
+// rows of b appended to a (same dims)
+void Append(rl::TransitionBatch& a, const rl::TransitionBatch& b) {
+  auto cat = [](auto& x, const auto& y) { x.insert(x.end(), y.begin(), y.end()); };
+  cat(a.obs, b.obs);
+  cat(a.next_obs, b.next_obs);
+  cat(a.achieved, b.achieved);
+  cat(a.next_achieved, b.next_achieved);
+  cat(a.goals, b.goals);
+  cat(a.actions, b.actions);
+  cat(a.rewards, b.rewards);
+  cat(a.episode, b.episode);
+  cat(a.t, b.t);
+  cat(a.goal_t, b.goal_t);
+  a.size += b.size;
+}
+
+// `batch` normalised (the actions and rewards as they are)
+Rows NormaliseRows(const rl::TransitionBatch& b, const nn::Normaliser& obs_norm,
+               const nn::Normaliser& goal_norm, int action_dim) {
+  Rows r;
+  r.n = b.size;
+  r.s = Normalised(obs_norm, b.obs, b.size);
+  r.s_next = Normalised(obs_norm, b.next_obs, b.size);
+  r.g = Normalised(goal_norm, b.goals, b.size);
+  r.a = ToTensor(b.actions.data(), b.size, action_dim);
+  r.r_env = ToTensor(b.rewards.data(), b.size, 1);
+  r.g_raw = b.goals;
+  return r;
+}
+
+// DDPG's target bounds follow the reward's range, in units of 1/(1-gamma): [-1, 0] for the
+// sparse env reward and log D, [0, 1] for D, [0, clip] for -log(1 - D)
+rl::DdpgConfig DdpgConfigForReward(const TrainConfig& c) {
+  rl::DdpgConfig d = c.ddpg;
+  switch (c.reward) {
+    case gail::RewardTransform::kProb:
+      d.clip_target_low = 0.0, d.clip_target_high = 1.0;
+      break;
+    case gail::RewardTransform::kLogProb:
+      d.clip_target_low = -c.discriminator.reward_clip, d.clip_target_high = 0.0;
+      break;
+    case gail::RewardTransform::kNegLog1m:
+      d.clip_target_low = 0.0, d.clip_target_high = c.discriminator.reward_clip;
+      break;
+  }
+  return d;
+}
+
+// the actor's input width of cf-goalgail: (s, g, m) or m alone
+int MotivatorActorInDim(const TrainConfig& c, AgentDims d) {
+  return c.PolicyOnMotivatorOnly() ? c.scm.m_dim : d.obs + d.goal + c.scm.m_dim;
+}
+
+}  // namespace
+
+// ---- Learner: DDPG+HER ----
+
+Learner::Learner(const TrainConfig& config, AgentDims dims, rl::RewardFn env_reward)
+    : Learner(config, dims, std::move(env_reward), dims.obs + dims.goal, config.ddpg) {}
+
+Learner::Learner(const TrainConfig& config, AgentDims dims, rl::RewardFn env_reward,
+                 int actor_in_dim, const rl::DdpgConfig& ddpg)
+    : config_(config),
+      dims_(dims),
+      env_reward_(std::move(env_reward)),
+      obs_norm_(dims.obs, config.normaliser),
+      goal_norm_(dims.goal, config.normaliser),
+      ddpg_(actor_in_dim, dims.obs + dims.goal, dims.action, ddpg) {}
+
+rl::TransitionBatch Learner::SampleTransitions(rl::ReplayBuffer& buffer, int rows,
+                                              double relabel_p) const {
+  return buffer.Sample(rows, relabel_p, env_reward_);
+}
+
+Rows Learner::Normalise(const rl::TransitionBatch& batch) const {
+  return NormaliseRows(batch, obs_norm_, goal_norm_, dims_.action);
+}
+
+Rows Learner::Sample(rl::ReplayBuffer& buffer, int rows, double relabel_p) const {
+  return Normalise(SampleTransitions(buffer, rows, relabel_p));
+}
+
+void Learner::UpdateNormalisers(const data::Episode& episode, Rng& rng) {
+  // each transition's goal relabelled with a future achieved goal with probability future_p
+  const int steps = episode.Steps(), gd = episode.goal_dim;
+  std::vector<float> obs(episode.observations.begin(),
+                         episode.observations.begin() + static_cast<long>(steps) * episode.obs_dim);
+  std::vector<float> goals(static_cast<size_t>(steps) * gd);
+  for (int t = 0; t < steps; ++t) {
+    const bool relabel = rng.Uniform01() < config_.future_p;
+    const int future =
+        rl::FutureGoalIndex(t, steps, static_cast<int>(rng.UniformInt(steps - t)));
+    const double* g = relabel ? &episode.achieved_goals[future * gd] : &episode.desired_goals[t * gd];
+    for (int k = 0; k < gd; ++k) goals[t * gd + k] = static_cast<float>(g[k]);
+  }
+  obs_norm_.Update(obs.data(), steps);
+  goal_norm_.Update(goals.data(), steps);
+}
+
+std::vector<double> Learner::Act(const env::GoalObservation& obs) {
+  std::vector<float> s(obs.observation.begin(), obs.observation.end());
+  std::vector<float> g(obs.desired_goal.begin(), obs.desired_goal.end());
+  obs_norm_.Normalise(s.data(), 1, s.data());
+  goal_norm_.Normalise(g.data(), 1, g.data());
+  const std::vector<float> in = ActorInOne(s, g);
+  std::vector<float> action(dims_.action);
+  ddpg_.ActOne(in.data(), action.data());
+  return std::vector<double>(action.begin(), action.end());
+}
+
+torch::Tensor Learner::ActorIn(const torch::Tensor& s, const torch::Tensor& g) {
+  return torch::cat({s, g}, 1);
+}
+
+std::vector<float> Learner::ActorInOne(const std::vector<float>& s, const std::vector<float>& g) {
+  std::vector<float> in = s;
+  in.insert(in.end(), g.begin(), g.end());
+  return in;
+}
+
+torch::Tensor Learner::Reward(const Rows& rows) { return rows.r_env; }
+
+Metrics Learner::PretrainScm(rl::ReplayBuffer&) { return {}; }
+
+Metrics Learner::FinetuneScm(rl::ReplayBuffer&, rl::ReplayBuffer&) { return {}; }
+
+Metrics Learner::UpdateDiscriminator(rl::ReplayBuffer&, rl::ReplayBuffer&, Rng&) { return {}; }
+
+Metrics Learner::UpdatePolicy(rl::ReplayBuffer& policy, rl::ReplayBuffer* expert) {
+  const TrainConfig& c = config_;
+  MetricMeans mean;
+  for (int k = 0; k < c.updates_per_cycle; ++k) {
+    // a batch of R, relabelled at future_p, with expert_mix expert rows appended
+    rl::TransitionBatch b = policy.Sample(c.batch_size, c.future_p, env_reward_);
+    if (c.expert_mix > 0 && expert) Append(b, expert->Sample(c.expert_mix, c.future_p, env_reward_));
+    const Rows r = Normalise(b);
+    // eq. 9's target uses the method's reward and the actor's input at s'
+    rl::DdpgBatch batch;
+    batch.actor_in = ActorIn(r.s, r.g);
+    batch.next_actor_in = ActorIn(r.s_next, r.g);
+    batch.critic_in = torch::cat({r.s, r.g}, 1);
+    batch.next_critic_in = torch::cat({r.s_next, r.g}, 1);
+    batch.actions = r.a;
+    batch.rewards = Reward(r);
+    if (c.stop_bootstrap_on_success) batch.stop_bootstrap = (r.r_env == 0).to(torch::kFloat32);
+    if (c.ddpg.bc_weight > 0 && expert) {
+      const Rows e = Sample(*expert, c.batch_size, c.future_p);
+      batch.bc_actor_in = ActorIn(e.s, e.g);
+      batch.bc_actions = e.a;
+    }
+    // eq. 9 (critic) and eq. 10 (actor)
+    const rl::DdpgMetrics m = ddpg_.Update(batch);
+    mean.Add("losses/critic", m.critic_loss);
+    mean.Add("losses/actor", m.actor_loss);
+    mean.Add("losses/q_mean", m.q_mean);
+    if (c.ddpg.bc_weight > 0) mean.Add("losses/bc", m.bc_loss);
+    mean.Add("train/reward_mean", batch.rewards.mean().item<double>());
+  }
+  ddpg_.UpdateTargets();
+  return mean.Means();
+}
+
+scm::Counterfactuals Learner::Counterfactuals(const Rows& source, Rng& rng) {
+  scm::Counterfactuals cf;
+  cf.goals = scm::SampleCounterfactualGoals(source.g_raw, dims_.goal, config_.scm, goal_norm_, rng);
+  cf.s = source.s.index_select(0, cf.goals.index);
+  cf.a_prime = ddpg_.Act(ActorIn(cf.s, cf.goals.normalised));
+  return cf;
+}
+
+torch::Tensor Learner::CounterfactualRows(const Rows&, const Rows&, Rng&) { return {}; }
+
+void Learner::Save(const std::filesystem::path& dir) const {
+  WriteJsonFile(dir / "normalisers.json", Json{{"obs", obs_norm_.State()}, {"goal", goal_norm_.State()}});
+  ddpg_.Save((dir / "ddpg.pt").string());
+}
+
+void Learner::Load(const std::filesystem::path& dir) {
+  const std::string where = (dir / "normalisers.json").string();
+  const Json norms = ReadJsonFile(dir / "normalisers.json");
+  obs_norm_.SetState(JsonGet<Json>(norms, "obs", where));
+  goal_norm_.SetState(JsonGet<Json>(norms, "goal", where));
+  ddpg_.Load((dir / "ddpg.pt").string());
+}
+
+// ---- GoalGail: what D adds ----
+
+GoalGail::GoalGail(const TrainConfig& config, AgentDims dims, rl::RewardFn env_reward)
+    : GoalGail(config, dims, std::move(env_reward), dims.obs + dims.goal) {}
+
+GoalGail::GoalGail(const TrainConfig& config, AgentDims dims, rl::RewardFn env_reward,
+                   int actor_in_dim)
+    : Learner(config, dims, std::move(env_reward), actor_in_dim, DdpgConfigForReward(config)),
+      transform_(config.reward),
+      disc_(std::make_unique<gail::Discriminator>(dims.obs + dims.goal + dims.action,
+                                                  config.discriminator)) {}
+
+torch::Tensor GoalGail::Reward(const Rows& rows) {
+  return disc_->Reward(gail::JoinTuples(rows.Tuples()), transform_);
+}
+
+Metrics GoalGail::UpdateDiscriminator(rl::ReplayBuffer& policy, rl::ReplayBuffer& expert,
+                                      Rng& rng) {
+  // both sides' goals relabelled with future achieved goals at D's own share
+  const gail::DiscriminatorConfig& c = disc_->Config();
+  MetricMeans mean;
+  for (int k = 0; k < c.updates_per_cycle; ++k) {
+    const Rows p = Sample(policy, c.batch_size, c.relabel_p);
+    const Rows e = Sample(expert, c.batch_size, c.relabel_p);
+    // eq. 8's batch (eq. 7 without counterfactual rows), then one step of D on it
+    const gail::DiscriminatorBatch batch =
+        gail::AssembleBatch(e.Tuples(), p.Tuples(), CounterfactualRows(p, e, rng), c.mismatch_p);
+    const gail::DiscriminatorMetrics m = disc_->Update(batch.expert_in, batch.policy_in);
+    mean.Add("gail/loss", m.loss);
+    mean.Add("gail/accuracy", m.accuracy);
+    mean.Add("gail/grad_penalty", m.grad_penalty);
+  }
+  return mean.Means();
+}
+
+void GoalGail::ResetDiscriminator(const gail::DiscriminatorConfig& config) {
+  disc_ = std::make_unique<gail::Discriminator>(dims_.obs + dims_.goal + dims_.action, config);
+}
+
+void GoalGail::Save(const std::filesystem::path& dir) const {
+  Learner::Save(dir);
+  disc_->Save((dir / "discriminator.pt").string());
+}
+
+void GoalGail::Load(const std::filesystem::path& dir) {
+  Learner::Load(dir);
+  disc_->Load((dir / "discriminator.pt").string());
+}
+
+// ---- CfGoalGail: what the causal model adds ----
+
+CfGoalGail::CfGoalGail(const TrainConfig& config, AgentDims dims, rl::RewardFn env_reward)
+    : GoalGail(config, dims, std::move(env_reward), MotivatorActorInDim(config, dims)),
+      scm_(dims.obs, dims.goal, dims.action, config.scm) {}
+
+torch::Tensor CfGoalGail::WithMotivator(const torch::Tensor& s, const torch::Tensor& g,
+                                        const torch::Tensor& m) const {
+  return config_.PolicyOnMotivatorOnly() ? m : torch::cat({s, g, m}, 1);
+}
+
+// the actor's input with the motivator m = e_m(s, g, mu_u*) (eq. 9-10)
+torch::Tensor CfGoalGail::ActorIn(const torch::Tensor& s, const torch::Tensor& g) {
+  return WithMotivator(s, g, scm_.Motivator(s, g));
+}
+
+std::vector<float> CfGoalGail::ActorInOne(const std::vector<float>& s,
+                                          const std::vector<float>& g) {
+  const torch::Tensor in =
+      ActorIn(ToTensor(s.data(), 1, dims_.obs), ToTensor(g.data(), 1, dims_.goal)).contiguous();
+  return std::vector<float>(in.data_ptr<float>(), in.data_ptr<float>() + in.numel());
+}
+
+Metrics CfGoalGail::PretrainScm(rl::ReplayBuffer& expert) {
+  // Algorithm 1: D_SCM <- D_E, n updates of eq. 4 and eq. 5
+  MetricMeans mean;
+  for (int k = 0; k < config_.scm.pretrain_iterations; ++k) {
+    const Rows e = Sample(expert, config_.scm.batch_size, config_.future_p);
+    const scm::ScmMetrics m = scm_.Update(e.s, e.g, e.a);
+    scm_.UpdateInferenceNoise(e.s, e.g, e.a);
+    mean.Add("scm/pretrain_u_recon", m.u_recon);
+    mean.Add("scm/pretrain_m_recon", m.m_recon);
+  }
+  return mean.Means();
+}
+
+Metrics CfGoalGail::FinetuneScm(rl::ReplayBuffer& policy, rl::ReplayBuffer& expert) {
+  // section 4.1: D_SCM <- D_E u D_pi, half of each batch from either, eq. 4 and eq. 5
+  const scm::ScmConfig& c = config_.scm;
+  MetricMeans mean;
+  for (int k = 0; k < c.updates_per_cycle; ++k) {
+    rl::TransitionBatch b = expert.Sample(c.batch_size / 2, config_.future_p, env_reward_);
+    Append(b, policy.Sample(c.batch_size - c.batch_size / 2, config_.future_p, env_reward_));
+    const Rows r = Normalise(b);
+    const scm::ScmMetrics m = scm_.Update(r.s, r.g, r.a);
+    scm_.UpdateInferenceNoise(r.s, r.g, r.a);
+    mean.Add("scm/u_recon", m.u_recon);
+    mean.Add("scm/u_kl", m.u_kl);
+    mean.Add("scm/m_recon", m.m_recon);
+    mean.Add("scm/m_kl", m.m_kl);
+  }
+  return mean.Means();
+}
+
+// eq. 6 and eq. 8: a' = pi(s, g', e_m(s, g', e_u(s, g, a)))
+scm::Counterfactuals CfGoalGail::Counterfactuals(const Rows& source, Rng& rng) {
+  const scm::Actor actor = [this](const torch::Tensor& s, const torch::Tensor& g,
+                                  const torch::Tensor& m) {
+    return ddpg_.Act(WithMotivator(s, g, m));
+  };
+  return scm::MakeCounterfactuals(scm_, source.s, source.g, source.a, source.g_raw, goal_norm_,
+                                  rng, actor);
+}
+
+torch::Tensor CfGoalGail::CounterfactualRows(const Rows& policy, const Rows& expert, Rng& rng) {
+  const bool from_expert = config_.scm.cf_source == scm::CounterfactualSource::kExpert;
+  const scm::Counterfactuals cf = Counterfactuals(from_expert ? expert : policy, rng);
+  return gail::JoinTuples({cf.s, cf.goals.normalised, cf.a_prime});
+}
+
+void CfGoalGail::Save(const std::filesystem::path& dir) const {
+  GoalGail::Save(dir);
+  scm_.Save((dir / "scm.pt").string());
+}
+
+void CfGoalGail::Load(const std::filesystem::path& dir) {
+  GoalGail::Load(dir);
+  scm_.Load((dir / "scm.pt").string());
+}
+
+// ---- the registry ----
+
+std::unique_ptr<Learner> MakeLearner(const TrainConfig& config, AgentDims dims,
+                                     rl::RewardFn env_reward) {
+  using Factory = std::function<std::unique_ptr<Learner>(const TrainConfig&, AgentDims,
+                                                         rl::RewardFn)>;
+  static const std::map<Method, Factory> methods = {
+      {Method::kHer, [](auto... a) { return std::make_unique<Learner>(a...); }},
+      {Method::kGoalGail, [](auto... a) { return std::make_unique<GoalGail>(a...); }},
+      {Method::kCfGoalGail, [](auto... a) { return std::make_unique<CfGoalGail>(a...); }},
+  };
+  return methods.at(config.method)(config, dims, std::move(env_reward));
+}
+
+}  // namespace cfgail::train

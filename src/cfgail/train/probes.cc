@@ -1,0 +1,94 @@
+#include "cfgail/train/probes.h"
+
+#include <cmath>
+
+#include "cfgail/expert/policy.h"
+
+namespace cfgail::train {
+namespace {
+
+std::vector<float> ToVector(const torch::Tensor& t) {
+  const torch::Tensor c = t.contiguous().to(torch::kFloat32);
+  return std::vector<float>(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
+}
+
+// [n, d] float tensor of the first n rows of a row-major double array
+torch::Tensor FloatRows(const std::vector<double>& values, int n, int d) {
+  std::vector<float> f(values.begin(), values.begin() + static_cast<long>(n) * d);
+  return torch::from_blob(f.data(), {n, d}, torch::kFloat32).clone();
+}
+
+// the goal observation of batch row `row` with the goal g' number `i` in place of its own
+env::GoalObservation CounterfactualObservation(const rl::TransitionBatch& b, int row,
+                                               const std::vector<float>& g_prime, int i,
+                                               AgentDims d) {
+  env::GoalObservation obs;
+  obs.observation.assign(b.obs.begin() + row * d.obs, b.obs.begin() + (row + 1) * d.obs);
+  obs.achieved_goal.assign(b.achieved.begin() + row * d.goal,
+                           b.achieved.begin() + (row + 1) * d.goal);
+  obs.desired_goal.assign(g_prime.begin() + i * d.goal, g_prime.begin() + (i + 1) * d.goal);
+  return obs;
+}
+
+}  // namespace
+
+RewardSamples ProbeRewards(Learner& learner, rl::ReplayBuffer& policy, rl::ReplayBuffer& expert,
+                           int rows, Rng& rng) {
+  RewardSamples out;
+  gail::Discriminator* d = learner.Discriminator();
+  if (d == nullptr) return out;
+  const double share = learner.Config().future_p;
+  const Rows p = learner.Sample(policy, rows, share);
+  const Rows e = learner.Sample(expert, rows, share);
+  out.policy = ToVector(d->Prob(gail::JoinTuples(p.Tuples())));
+  out.expert = ToVector(d->Prob(gail::JoinTuples(e.Tuples())));
+  const torch::Tensor cf = learner.CounterfactualRows(p, e, rng);
+  if (cf.defined()) out.counterfactual = ToVector(d->Prob(cf));
+  return out;
+}
+
+std::vector<float> ProbeEpisodeRewards(Learner& learner, const data::Episode& episode) {
+  gail::Discriminator* d = learner.Discriminator();
+  if (d == nullptr) return {};
+  // (s_t, g, a_t) of the episode with its own desired goal, normalised
+  const int steps = episode.Steps();
+  torch::Tensor s = FloatRows(episode.observations, steps, episode.obs_dim);
+  torch::Tensor g = FloatRows(episode.desired_goals, steps, episode.goal_dim);
+  learner.ObsNorm().Normalise(s.data_ptr<float>(), steps, s.data_ptr<float>());
+  learner.GoalNorm().Normalise(g.data_ptr<float>(), steps, g.data_ptr<float>());
+  return ToVector(d->Prob(gail::JoinTuples({s, g, FloatRows(episode.actions, steps, episode.action_dim)})));
+}
+
+CounterfactualQuality ProbeCounterfactuals(Learner& learner, rl::ReplayBuffer& expert, int rows,
+                                           Rng& rng) {
+  const AgentDims d = learner.Dims();
+  const std::string& task = learner.Config().env;
+  const int compared_dims = expert::ComparedActionDims(task);
+  const rl::TransitionBatch b = learner.SampleTransitions(expert, rows, learner.Config().future_p);
+  // the method's action for each g' (eq. 6 for cf-goalgail), and the policy's without abduction
+  const scm::Counterfactuals cf = learner.Counterfactuals(learner.Normalise(b), rng);
+  const torch::Tensor plain = cf.m_prime.defined()
+                                  ? learner.Ddpg().Act(learner.ActorIn(cf.s, cf.goals.normalised))
+                                  : cf.a_prime;
+  const std::vector<float> cf_v = ToVector(cf.a_prime), plain_v = ToVector(plain);
+  // L2 distances to the expert's own action for (s, g') over the compared dims
+  auto distance = [&](const std::vector<double>& truth, auto action_at) {
+    double d2 = 0.0;
+    for (int k = 0; k < compared_dims; ++k) d2 += std::pow(truth[k] - action_at(k), 2);
+    return std::sqrt(d2);
+  };
+  CounterfactualQuality q;
+  q.rows = static_cast<int>(cf.goals.rows.size());
+  q.abducted = cf.m_prime.defined();
+  for (int i = 0; i < q.rows; ++i) {
+    const std::vector<double> truth = expert::ExpertAction(
+        task, CounterfactualObservation(b, static_cast<int>(cf.goals.rows[i]), cf.goals.raw, i, d));
+    q.cf += distance(truth, [&](int k) { return cf_v[i * d.action + k]; });
+    q.plain += distance(truth, [&](int k) { return plain_v[i * d.action + k]; });
+    q.random += distance(truth, [&](int) { return rng.Uniform(-1.0, 1.0); });
+  }
+  q.cf /= q.rows, q.plain /= q.rows, q.random /= q.rows;
+  return q;
+}
+
+}  // namespace cfgail::train
