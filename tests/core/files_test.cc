@@ -1,9 +1,19 @@
 #include "cfgail/core/files.h"
 
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <functional>
+#include <vector>
 
 #include "cfgail/core/error.h"
 #include "cfgail/core/json.h"
+#include "tests/folder_fixtures.h"
 
 namespace cfgail {
 namespace {
@@ -16,6 +26,19 @@ fs::path FreshDir(const std::string& name) {
   return dir;
 }
 
+// expects `action` to throw Error whose message holds every one of `parts`
+void ExpectError(const std::function<void()>& action, std::initializer_list<std::string> parts) {
+  try {
+    action();
+    ADD_FAILURE() << "expected cfgail::Error";
+  } catch (const Error& e) {
+    for (const std::string& part : parts) {
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos)
+          << "message '" << e.what() << "' lacks '" << part << "'";
+    }
+  }
+}
+
 TEST(FilesTest, AtomicWriteLeavesOnlyTheTarget) {
   const fs::path dir = FreshDir("atomic");
   WriteFileAtomic(dir / "a" / "b.txt", "hello");
@@ -25,6 +48,35 @@ TEST(FilesTest, AtomicWriteLeavesOnlyTheTarget) {
   int entries = 0;
   for (const auto& e : fs::directory_iterator(dir / "a")) entries += e.is_regular_file();
   EXPECT_EQ(entries, 1);
+}
+
+TEST(FilesTest, WriteErrorsNameThePathAndTheReason) {
+  const fs::path dir = FreshDir("write_error");
+  WriteFileAtomic(dir / "file", "a file");
+  ExpectError([&] { WriteFileAtomic(dir / "file" / "x.txt", "x"); }, {"file", "Not a directory"});
+  ExpectError([&] { WriteFileAtomic(dir, "x"); }, {dir.string(), "Is a directory"});
+  EXPECT_EQ(Names(dir), std::vector<std::string>{"file"});
+}
+
+TEST(FilesTest, FullDiskIsAnErrorAndLeavesNoTempFile) {
+  const SmallTmpfs disk("files_test");
+  if (!disk.mounted()) GTEST_SKIP() << "cannot mount a tmpfs (needs root)";
+  WriteFileAtomic(disk.dir() / "kept", "old");
+  ExpectError([&] { WriteFileAtomic(disk.dir() / "big", std::string(256 * 1024, 'x')); },
+              {"big", "No space left on device"});
+  ExpectError([&] { WriteFileAtomic(disk.dir() / "kept", std::string(256 * 1024, 'x')); },
+              {"kept", "No space left on device"});
+  EXPECT_EQ(Names(disk.dir()), std::vector<std::string>{"kept"});
+  EXPECT_EQ(ReadFile(disk.dir() / "kept"), "old");
+}
+
+TEST(FilesTest, LongNamesFitTheirTempSiblings) {
+  const fs::path dir = FreshDir("long_name");
+  const std::string name(243, 'n');
+  EXPECT_LE(TempSibling(dir / std::string(255, 'n')).filename().string().size(), 255u);
+  WriteFileAtomic(dir / name, "long");
+  EXPECT_EQ(ReadFile(dir / name), "long");
+  EXPECT_EQ(Names(dir), std::vector<std::string>{name});
 }
 
 TEST(FilesTest, MissingFileNamesThePath) {
@@ -61,6 +113,92 @@ TEST(FilesTest, ReplaceWithSwapsFolders) {
   EXPECT_TRUE(fs::exists(dir / "target" / "x"));
   EXPECT_FALSE(fs::exists(dir / "target" / "y"));
   EXPECT_FALSE(fs::exists(dir / "staged"));
+  EXPECT_EQ(Names(dir), std::vector<std::string>{"target"});
+  // into an absent target
+  fs::create_directories(dir / "staged2");
+  ReplaceWith(dir / "staged2", dir / "sub" / "fresh");
+  EXPECT_EQ(Names(dir / "sub"), std::vector<std::string>{"fresh"});
+}
+
+TEST(FilesTest, ReplaceWithRefusesAnotherKind) {
+  const fs::path dir = FreshDir("replace_kind");
+  fs::create_directories(dir / "staged");
+  WriteFileAtomic(dir / "target", "a file, not a folder");
+  ExpectError([&] { ReplaceWith(dir / "staged", dir / "target"); },
+              {"target", "is a file, expected a folder"});
+  EXPECT_EQ(ReadFile(dir / "target"), "a file, not a folder");
+  EXPECT_TRUE(fs::is_directory(dir / "staged"));
+}
+
+// a folder holding files "a" and "b" with `version`, at `path` (no fsync: speed matters here)
+void MakeVersion(const fs::path& path, int version) {
+  fs::create_directories(path);
+  std::ofstream(path / "a") << version;
+  std::ofstream(path / "b") << version;
+}
+
+TEST(FilesTest, ReplaceWithKeepsOneCompleteTargetAtEveryInstant) {
+  // a child replaces the target over and over until killed (on tmpfs where there is one, so that
+  // fsync is cheap and the replacements many); the parent watches it for a second
+  const fs::path shm = "/dev/shm";
+  const fs::path dir =
+      fs::is_directory(shm) ? shm / "cfgail_files_test_instant" : FreshDir("instant");
+  fs::remove_all(dir);
+  MakeVersion(dir / "target", 0);
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    try {
+      for (int version = 1;; ++version) {
+        const fs::path staged = TempSibling(dir / "target");
+        MakeVersion(staged, version);
+        ReplaceWith(staged, dir / "target");
+      }
+    } catch (...) {
+      _exit(1);
+    }
+  }
+  int misses = 0;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+  while (std::chrono::steady_clock::now() < end) {
+    misses += access((dir / "target" / "b").c_str(), F_OK) != 0;
+  }
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  EXPECT_TRUE(WIFSIGNALED(status)) << "the replacing child failed";
+  EXPECT_EQ(misses, 0);
+  // after the kill: a complete target, and the child's staging is stale and removable
+  EXPECT_NE(ReadFile(dir / "target" / "a"), "0");
+  EXPECT_EQ(ReadFile(dir / "target" / "a"), ReadFile(dir / "target" / "b"));
+  RemoveStaleStaging(dir / "target");
+  EXPECT_EQ(Names(dir), std::vector<std::string>{"target"});
+  fs::remove_all(dir);
+}
+
+TEST(FilesTest, RemoveStaleStagingRemovesOnlyStagingOfDeadProcesses) {
+  const fs::path dir = FreshDir("stale");
+  const pid_t dead = fork();
+  if (dead == 0) _exit(0);
+  waitpid(dead, nullptr, 0);
+  const std::string alive = std::to_string(getpid());
+  const std::vector<std::string> entries = {".x.tmp" + std::to_string(dead) + "_0",
+                                            ".x.tmp" + alive + "_1", ".x.tmpfoo",
+                                            ".y.tmp" + std::to_string(dead) + "_0", "x"};
+  for (const std::string& name : entries) {
+    WriteFileAtomic(dir / name, "entry");
+  }
+  fs::create_directories(dir / (".x.tmp" + std::to_string(dead) + "_2") / "data");
+  EXPECT_EQ(RemoveStaleStaging(dir / "x"), 2);
+  EXPECT_EQ(Names(dir), (std::vector<std::string>{".x.tmp" + alive + "_1", ".x.tmpfoo",
+                                                  ".y.tmp" + std::to_string(dead) + "_0", "x"}));
+  EXPECT_EQ(RemoveStaleStaging(dir / "x", StagingScope::kAll), 1);
+  EXPECT_EQ(Names(dir),
+            (std::vector<std::string>{".x.tmpfoo", ".y.tmp" + std::to_string(dead) + "_0", "x"}));
+  // long names: the hashed staging name is recognised too
+  const fs::path long_target = dir / std::string(250, 'l');
+  fs::create_directories(TempSibling(long_target));
+  EXPECT_EQ(RemoveStaleStaging(long_target, StagingScope::kAll), 1);
 }
 
 }  // namespace

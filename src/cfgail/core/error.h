@@ -1,5 +1,6 @@
-// core: the project's error type, seeded random numbers, atomic file writes, the progress line and
-// small JSON helpers. Every module may include core; core includes nothing of the project.
+// core: the project's error type, seeded random numbers, atomic file writes, SHA-256, the run
+// lock, the progress line and small JSON helpers. Every module may include core; core includes
+// nothing of the project.
 #pragma once
 
 #include <stdexcept>

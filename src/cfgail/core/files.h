@@ -1,22 +1,51 @@
-// Files: atomic writes (temp file in the same folder, then rename) so that no reader ever sees a
-// partial file, and small read helpers that name the file in their errors.
+// Files: atomic, durable writes (a temp sibling written, fsynced and renamed, then the folder
+// fsynced) so that no reader and no crash ever leaves a partial file; folder promotion by one
+// atomic exchange; clean-up of staging siblings left by dead processes; small read helpers. Every
+// error names the path and the OS reason.
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <string>
 
 namespace cfgail {
 
-// Writes `content` to `path` atomically; creates the parent folder.
+// Writes `content` to `path` atomically and durably; creates the parent folder. On failure the
+// temp file is removed and `path` is untouched.
 void WriteFileAtomic(const std::filesystem::path& path, const std::string& content);
+
+// The same for bytes a library writes itself: `write` creates the file at the temp path it is
+// given; the file is then fsynced and renamed to `path`.
+void WriteFileAtomicWith(const std::filesystem::path& path,
+                         const std::function<void(const std::filesystem::path& temp)>& write);
 
 // Reads a whole file; throws Error naming the path when it is missing or unreadable.
 std::string ReadFile(const std::filesystem::path& path);
 
-// A temporary sibling path for `path` (same folder, unique suffix), for write-then-rename.
+// Hands the file's bytes to `consume` block by block; errors as ReadFile.
+void ReadFileBlocks(const std::filesystem::path& path,
+                    const std::function<void(const char* data, size_t size)>& consume);
+
+// fsyncs a file or folder; throws Error naming the path and the OS reason.
+void SyncPath(const std::filesystem::path& path);
+
+// A staging sibling of `path`, `.<name>.tmp<pid>_<n>` in the same folder (unique per process and
+// call); names too long for NAME_MAX are shortened and given a hash.
 std::filesystem::path TempSibling(const std::filesystem::path& path);
 
-// Replaces `target` (a file or folder) by `staged` with a rename; removes an old `target` first.
+// Promotes `staged` to `target` atomically: a rename where `target` is absent, else one
+// renameat2(RENAME_EXCHANGE) swap, after which the old copy (now at `staged`) is removed. At every
+// instant one complete `target` exists. Refuses a `target` of another kind (file vs folder) and
+// file systems without RENAME_EXCHANGE with an Error, leaving both in place.
 void ReplaceWith(const std::filesystem::path& staged, const std::filesystem::path& target);
+
+// Which staging siblings RemoveStaleStaging removes: those of dead processes (safe at any time),
+// or all of them (only for the holder of the folder's RunLock, when no other writer can run).
+enum class StagingScope { kDeadProcesses, kAll };
+
+// Removes the TempSibling(target) entries in target's folder that `scope` selects; returns how
+// many it removed. Nothing else is touched.
+int RemoveStaleStaging(const std::filesystem::path& target,
+                       StagingScope scope = StagingScope::kDeadProcesses);
 
 }  // namespace cfgail

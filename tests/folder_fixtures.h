@@ -1,0 +1,48 @@
+// Shared by the tests of files and datasets: a folder's listing, and a small tmpfs for full disks.
+#pragma once
+
+#include <sys/mount.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace cfgail {
+
+// the names in `dir`, sorted
+inline std::vector<std::string> Names(const std::filesystem::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    names.push_back(entry.path().filename());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// A 64 KiB tmpfs mounted on a fresh folder for the object's lifetime. Mounting needs root (or
+// CAP_SYS_ADMIN); tests skip when mounted() is false.
+class SmallTmpfs {
+ public:
+  explicit SmallTmpfs(const std::string& name)
+      : dir_(std::filesystem::temp_directory_path() / ("cfgail_tmpfs_" + name)) {
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+    mounted_ = mount("tmpfs", dir_.c_str(), "tmpfs", 0, "size=64k") == 0;
+  }
+  ~SmallTmpfs() {
+    if (mounted_) umount(dir_.c_str());
+    std::error_code ignored;
+    std::filesystem::remove_all(dir_, ignored);
+  }
+  SmallTmpfs(const SmallTmpfs&) = delete;
+  SmallTmpfs& operator=(const SmallTmpfs&) = delete;
+  bool mounted() const { return mounted_; }
+  const std::filesystem::path& dir() const { return dir_; }
+
+ private:
+  std::filesystem::path dir_;
+  bool mounted_ = false;
+};
+
+}  // namespace cfgail
