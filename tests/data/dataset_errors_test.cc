@@ -2,12 +2,15 @@
 // no output behind.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 
 #include "cfgail/core/files.h"
 #include "cfgail/core/json.h"
+#include "cfgail/core/sha256.h"
 #include "cfgail/data/minari_dataset.h"
 #include "dataset_fixtures.h"
+#include "tests/folder_fixtures.h"
 
 namespace cfgail::data {
 namespace {
@@ -21,13 +24,6 @@ fs::path WriteValid(const std::string& name) {
 
 void ExpectReadError(const fs::path& dir, std::initializer_list<std::string> parts) {
   ExpectError([&] { ReadDataset(dir); }, parts);
-}
-
-// rewrites one key of metadata.json
-void EditMetadata(const fs::path& dir, const std::string& key, const Json& value) {
-  Json metadata = ReadJsonFile(MetadataPath(dir));
-  metadata[key] = value;
-  WriteJsonFile(MetadataPath(dir), metadata);
 }
 
 // folders and files
@@ -55,7 +51,32 @@ TEST(DatasetErrorsTest, MissingHdf5) {
 TEST(DatasetErrorsTest, GarbageHdf5) {
   const fs::path dir = WriteValid("garbage_hdf5");
   WriteFileAtomic(Hdf5Path(dir), "this is not an HDF5 file");
+  ExpectReadError(dir, {"main_data.hdf5", "damaged (sha256 ", "metadata.json records"});
+  RecordChecksum(dir);
   ExpectReadError(dir, {"main_data.hdf5", "not a readable HDF5 file"});
+  EditMetadata(dir, "main_data_sha256", nullptr);
+  ExpectReadError(dir, {"main_data.hdf5", "not a readable HDF5 file"});
+}
+
+TEST(DatasetErrorsTest, FlippedByteFailsTheChecksumBeforeParsing) {
+  const fs::path dir = WriteValid("flipped_byte");
+  std::string bytes = ReadFile(Hdf5Path(dir));
+  bytes[bytes.size() / 2] ^= 0x10;
+  WriteFileAtomic(Hdf5Path(dir), bytes);
+  ExpectReadError(dir, {"main_data.hdf5", "damaged (sha256 " + Sha256Hex(bytes)});
+}
+
+TEST(DatasetErrorsTest, ChecksumNotHex) {
+  const fs::path dir = WriteValid("checksum_not_hex");
+  EditMetadata(dir, "main_data_sha256", "abc");
+  ExpectReadError(dir, {"metadata.json", "main_data_sha256", "64 hex digits"});
+}
+
+TEST(DatasetErrorsTest, EmptyDataset) {
+  const fs::path dir = WriteValid("empty");
+  EditMetadata(dir, "total_episodes", 0);
+  EditMetadata(dir, "total_steps", 0);
+  ExpectReadError(dir, {"metadata.json", "has no episodes"});
 }
 
 TEST(DatasetErrorsTest, TruncatedHdf5) {
@@ -112,6 +133,23 @@ TEST(DatasetErrorsTest, OtherEnv) {
               {"metadata.json", "FetchPush-v4", "FetchSlide"});
 }
 
+TEST(DatasetErrorsTest, TaskDimensionsAreChecked) {
+  // a dataset of obs_dim 25 that claims FetchReach (obs_dim 10)
+  const fs::path dir = WriteValid("task_dims");
+  std::string spec = ReadJsonFile(MetadataPath(dir))["env_spec"];
+  spec.replace(spec.find("FetchPush-v4"), 12, "FetchReach-v4");
+  EditMetadata(dir, "env_spec", spec);
+  for (const std::string env : {"", "FetchReach"}) {
+    ExpectError([&] { ReadDataset(dir, env); },
+                {"metadata.json", "FetchReach-v4 has obs 10", "give obs 25"});
+  }
+  ExpectError(
+      [&] {
+        WriteDataset(FreshDir("task_dims_write"), MakeInfo(25, "FetchReach"), MakeEpisodes(25));
+      },
+      {"FetchReach-v4 has obs 10", "give obs 25"});
+}
+
 // HDF5 content
 
 TEST(DatasetErrorsTest, MissingEpisodeGroup) {
@@ -163,7 +201,9 @@ TEST(DatasetErrorsTest, ObsDimDiffersBetweenEpisodes) {
 }
 
 TEST(DatasetErrorsTest, ObsDimDiffersFromMetadata) {
-  const fs::path dir = WriteValid("obs_dim_metadata");
+  // a task whose dimensions the reader cannot know, so the HDF5 shapes must catch it
+  const fs::path dir = FreshDir("obs_dim_metadata") / "demos";
+  WriteDataset(dir, MakeInfo(25, "CustomTask"), MakeEpisodes(25));
   std::string space = ReadJsonFile(MetadataPath(dir))["observation_space"];
   const std::string shape = "\"shape\": [25]";
   ASSERT_NE(space.find(shape), std::string::npos);
@@ -240,22 +280,72 @@ TEST(DatasetErrorsTest, WriteUnderAFileLeavesNothing) {
   const fs::path parent = FreshDir("write_under_file");
   WriteFileAtomic(parent / "file", "not a folder");
   ExpectError([&] { WriteDataset(parent / "file" / "demos", MakeInfo(25), MakeEpisodes(25)); },
-              {"file/demos", "cannot write dataset"});
-  std::vector<std::string> names;
-  for (const auto& entry : fs::directory_iterator(parent)) names.push_back(entry.path().filename());
-  EXPECT_EQ(names, std::vector<std::string>{"file"});
+              {"file/demos", "cannot write dataset", "Not a directory"});
+  EXPECT_EQ(Names(parent), std::vector<std::string>{"file"});
 }
 
-TEST(DatasetErrorsTest, FailureAfterStagingLeavesNothing) {
-  // the HDF5 file and metadata are staged completely, then the rename onto a file fails
-  const fs::path parent = FreshDir("fail_after_staging");
+TEST(DatasetErrorsTest, WriteOntoAFileIsRefused) {
+  const fs::path parent = FreshDir("write_onto_file");
   WriteFileAtomic(parent / "demos", "a file where the dataset folder should go");
-  ExpectError([&] { WriteDataset(parent / "demos", MakeInfo(25), MakeEpisodes(25)); },
-              {"demos", "cannot write dataset"});
-  std::vector<std::string> names;
-  for (const auto& entry : fs::directory_iterator(parent)) names.push_back(entry.path().filename());
-  EXPECT_EQ(names, std::vector<std::string>{"demos"});
+  for (const Overwrite overwrite : {Overwrite::kNever, Overwrite::kOwnDataset}) {
+    ExpectError([&] { WriteDataset(parent / "demos", MakeInfo(25), MakeEpisodes(25), overwrite); },
+                {"demos", "exists and is not a folder"});
+  }
+  EXPECT_EQ(Names(parent), std::vector<std::string>{"demos"});
   EXPECT_EQ(ReadFile(parent / "demos"), "a file where the dataset folder should go");
+}
+
+TEST(DatasetErrorsTest, ForeignDataFolderIsNeverReplaced) {
+  // `--out .` in a project whose data/ is not a dataset, and a Minari dataset cfgail did not write
+  const fs::path dir = FreshDir("foreign");
+  WriteFileAtomic(dir / "data" / "notes.txt", "kept");
+  const fs::path minari = WriteValid("foreign_minari");
+  EditMetadata(minari, "written_by", nullptr);
+  const std::string hdf5_bytes = ReadFile(Hdf5Path(minari));
+  for (const Overwrite overwrite : {Overwrite::kNever, Overwrite::kOwnDataset}) {
+    ExpectError([&] { WriteDataset(dir, MakeInfo(25), MakeEpisodes(25), overwrite); },
+                {dir.string() + "/data", "not a dataset written by cfgail", "not replaced"});
+    ExpectError([&] { WriteDataset(minari, MakeInfo(25), MakeEpisodes(25), overwrite); },
+                {"not a dataset written by cfgail"});
+  }
+  EXPECT_EQ(Names(dir / "data"), std::vector<std::string>{"notes.txt"});
+  EXPECT_EQ(ReadFile(dir / "data" / "notes.txt"), "kept");
+  EXPECT_EQ(ReadFile(Hdf5Path(minari)), hdf5_bytes);
+  EXPECT_EQ(Names(dir.parent_path() / "cfgail_data_test_foreign_minari"),
+            std::vector<std::string>{"demos"});
+}
+
+TEST(DatasetErrorsTest, OwnDatasetIsReplacedOnlyWhenAllowed) {
+  const fs::path dir = WriteValid("own");
+  const std::string old_bytes = ReadFile(Hdf5Path(dir));
+  ExpectError([&] { WriteDataset(dir, MakeInfo(25), {MakeEpisode(25, 20, 5)}); },
+              {dir.string() + "/data", "a dataset exists already", "--force"});
+  EXPECT_EQ(ReadFile(Hdf5Path(dir)), old_bytes);
+  WriteDataset(dir, MakeInfo(25), {MakeEpisode(25, 20, 5)}, Overwrite::kOwnDataset);
+  EXPECT_EQ(ReadDataset(dir).episodes.size(), 1u);
+}
+
+TEST(DatasetErrorsTest, FullDiskLeavesTheOldDatasetAndNoStaging) {
+  const SmallTmpfs disk("dataset_errors");
+  if (!disk.mounted()) GTEST_SKIP() << "cannot mount a tmpfs (needs root)";
+  const fs::path dir = disk.dir() / "demos";
+  WriteDataset(dir, MakeInfo(25), {MakeEpisode(25, 5, 1)});
+  std::vector<Episode> many;
+  for (int i = 0; i < 20; ++i) many.push_back(MakeEpisode(25, 50, i));
+  ExpectError([&] { WriteDataset(dir, MakeInfo(25), many, Overwrite::kOwnDataset); },
+              {"main_data.hdf5", "No space left on device"});
+  EXPECT_EQ(Names(disk.dir()), std::vector<std::string>{"demos"});
+  EXPECT_EQ(ReadDataset(dir).episodes.size(), 1u);
+  ExpectError([&] { WriteDataset(disk.dir() / "new", MakeInfo(25), many); },
+              {"No space left on device"});
+  EXPECT_EQ(Names(disk.dir()), std::vector<std::string>{"demos"});
+}
+
+TEST(DatasetErrorsTest, WriteRejectsNoEpisodes) {
+  const fs::path parent = FreshDir("write_none");
+  ExpectError([&] { WriteDataset(parent / "demos", MakeInfo(25), {}); },
+              {"demos", "no episodes to write"});
+  EXPECT_TRUE(fs::is_empty(parent));
 }
 
 }  // namespace

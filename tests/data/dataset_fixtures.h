@@ -1,5 +1,5 @@
 // Shared by the data tests: synthetic episodes, fresh folders, and in-place edits of a written
-// main_data.hdf5 through the HDF5 C API.
+// main_data.hdf5 through the HDF5 C API (its checksum in metadata.json updated to match).
 #pragma once
 
 #include <gtest/gtest.h>
@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "cfgail/core/error.h"
+#include "cfgail/core/json.h"
+#include "cfgail/core/sha256.h"
 #include "cfgail/data/hdf5_io.h"
 #include "cfgail/data/minari_dataset.h"
 
@@ -66,12 +68,32 @@ inline std::vector<Episode> MakeEpisodes(int obs_dim) {
 inline fs::path Hdf5Path(const fs::path& dir) { return dir / "data" / "main_data.hdf5"; }
 inline fs::path MetadataPath(const fs::path& dir) { return dir / "data" / "metadata.json"; }
 
-// opens the dataset's main_data.hdf5 for writing and hands the file id to `edit`
+// rewrites one key of metadata.json (a null `value` removes it)
+inline void EditMetadata(const fs::path& dir, const std::string& key, const Json& value) {
+  Json metadata = ReadJsonFile(MetadataPath(dir));
+  if (value.is_null()) {
+    metadata.erase(key);
+  } else {
+    metadata[key] = value;
+  }
+  WriteJsonFile(MetadataPath(dir), metadata);
+}
+
+// records main_data.hdf5's present digest in metadata.json, so that the reader gets past the
+// checksum to the content an edit made
+inline void RecordChecksum(const fs::path& dir) {
+  EditMetadata(dir, "main_data_sha256", Sha256HexOfFile(Hdf5Path(dir)));
+}
+
+// opens the dataset's main_data.hdf5 for writing, hands the file id to `edit`, closes the file
+// and records its new checksum
 inline void EditHdf5(const fs::path& dir, const std::function<void(hid_t)>& edit) {
   SilenceHdf5Errors();
-  const H5Id file(H5Fopen(Hdf5Path(dir).c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
+  H5Id file(H5Fopen(Hdf5Path(dir).c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
   ASSERT_GE(file.get(), 0);
   edit(file.get());
+  file.Close(Hdf5Path(dir).string());
+  RecordChecksum(dir);
 }
 
 // replaces the float dataset at `path` (e.g. "episode_0/actions") by `values` of `shape`

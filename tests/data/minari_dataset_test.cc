@@ -1,14 +1,19 @@
-// Round trips, determinism, metadata format, summaries, and h5py reading our files.
+// Round trips, determinism, metadata format and checksums, staging, third-party files,
+// summaries, and h5py reading our files.
 #include "cfgail/data/minari_dataset.h"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
-#include <algorithm>
 #include <cstdlib>
 
 #include "cfgail/core/files.h"
 #include "cfgail/core/json.h"
+#include "cfgail/core/sha256.h"
+#include "cfgail/data/episode_hdf5.h"
 #include "dataset_fixtures.h"
+#include "tests/folder_fixtures.h"
 
 namespace cfgail::data {
 namespace {
@@ -74,7 +79,7 @@ TEST(MinariDatasetTest, RewriteReplacesOnlyTheDataFolder) {
   const fs::path dir = FreshDir("rewrite");
   WriteFileAtomic(dir / "README", "kept");
   WriteDataset(dir, MakeInfo(25), MakeEpisodes(25));
-  WriteDataset(dir, MakeInfo(25), {MakeEpisode(25, 20, 5)});
+  WriteDataset(dir, MakeInfo(25), {MakeEpisode(25, 20, 5)}, Overwrite::kOwnDataset);
   const Dataset read = ReadDataset(dir);
   ASSERT_EQ(read.episodes.size(), 1u);
   EXPECT_EQ(read.episodes[0].Steps(), 20);
@@ -85,10 +90,51 @@ TEST(MinariDatasetTest, RewriteReplacesOnlyTheDataFolder) {
     entries += entry.path().filename().string().rfind(".cfgail_data_test_rewrite", 0) == 0;
   }
   EXPECT_EQ(entries, 0);
-  std::vector<std::string> names;
-  for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename());
-  std::sort(names.begin(), names.end());
-  EXPECT_EQ(names, (std::vector<std::string>{"README", "data"}));
+  EXPECT_EQ(Names(dir), (std::vector<std::string>{"README", "data"}));
+}
+
+TEST(MinariDatasetTest, StagingOfDeadWritersIsRemovedOnWrite) {
+  const fs::path dir = FreshDir("stale_staging") / "demos";
+  const pid_t dead = fork();
+  if (dead == 0) _exit(0);
+  waitpid(dead, nullptr, 0);
+  const fs::path stale = dir.parent_path() / (".demos.tmp" + std::to_string(dead) + "_0");
+  WriteFileAtomic(stale / "data" / "main_data.hdf5", "half a file");
+  WriteDataset(dir, MakeInfo(25), MakeEpisodes(25));
+  EXPECT_EQ(Names(dir.parent_path()), std::vector<std::string>{"demos"});
+}
+
+TEST(MinariDatasetTest, LongDatasetNames) {
+  const fs::path dir = FreshDir("long") / std::string(243, 'd');
+  WriteDataset(dir, MakeInfo(25), MakeEpisodes(25));
+  EXPECT_EQ(ReadDataset(dir).episodes.size(), 3u);
+}
+
+TEST(MinariDatasetTest, FilesCarryChecksums) {
+  // metadata.json records the file's digest; the superblock is version 3 (format bounds 1.10)
+  const fs::path dir = FreshDir("checksums");
+  WriteDataset(dir, MakeInfo(25), MakeEpisodes(25));
+  const Json metadata = ReadJsonFile(MetadataPath(dir));
+  EXPECT_EQ(metadata["main_data_sha256"], Sha256HexOfFile(Hdf5Path(dir)));
+  EXPECT_EQ(metadata["written_by"], "cfgail");
+  const std::string bytes = ReadFile(Hdf5Path(dir));
+  ASSERT_GT(bytes.size(), 8u);
+  EXPECT_EQ(bytes.substr(0, 8), "\x89HDF\r\n\x1a\n");
+  EXPECT_EQ(int(bytes[8]), 3);
+}
+
+TEST(MinariDatasetTest, ThirdPartyFilesWithoutChecksumAreRead) {
+  // h5py's default format and no main_data_sha256: read through the contained validation pass
+  const fs::path dir = FreshDir("third_party");
+  WriteDataset(dir, MakeInfo(25), MakeEpisodes(25));
+  const std::string bytes = EncodeEpisodes(MakeEpisodes(25), Hdf5Format::kEarliest, "");
+  EXPECT_EQ(int(bytes[8]), 0);
+  WriteFileAtomic(Hdf5Path(dir), bytes);
+  EditMetadata(dir, "main_data_sha256", nullptr);
+  EditMetadata(dir, "written_by", nullptr);
+  const Dataset read = ReadDataset(dir);
+  ASSERT_EQ(read.episodes.size(), 3u);
+  EXPECT_EQ(read.episodes[2].observations, MakeEpisodes(25)[2].observations);
 }
 
 TEST(MinariDatasetTest, MetadataFollowsMinari) {

@@ -8,11 +8,36 @@
 namespace cfgail::data {
 namespace {
 
-// throws `message` when an HDF5 call reports failure (a negative id or status)
+// the in-memory driver's growth step, and the name it gives its files: one that names no file on
+// disk (opening an image fails where the name is an existing file)
+constexpr size_t kImageIncrement = 1 << 20;
+constexpr const char* kImageName = "/nonexistent/cfgail/in-memory.hdf5";
+
+// the most specific message on libhdf5's error stack: the OS's words where the file driver left
+// them ("error message = '...'"), else the innermost description; "" for an empty stack
+std::string Hdf5Reason() {
+  std::string reason;
+  const auto innermost = [](unsigned, const H5E_error2_t* error, void* data) -> herr_t {
+    auto& text = *static_cast<std::string*>(data);
+    if (text.empty() && error->desc != nullptr) text = error->desc;
+    return 0;
+  };
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, innermost, &reason);
+  const std::string os_marker = "error message = '";
+  const size_t start = reason.find(os_marker);
+  if (start != std::string::npos) {
+    reason = reason.substr(start + os_marker.size());
+    reason = reason.substr(0, reason.find('\''));
+  }
+  return reason;
+}
+
+// throws `message` and libhdf5's reason when an HDF5 call reports failure (a negative result)
 template <typename T>
 T Check(T result, const std::string& message) {
-  if (result < 0) throw Error(message);
-  return result;
+  if (result >= 0) return result;
+  const std::string reason = Hdf5Reason();
+  throw Error(message + (reason.empty() ? "" : " (" + reason + ")"));
 }
 
 H5Id Own(hid_t id, H5Id::CloseFn close, const std::string& message) {
@@ -23,6 +48,63 @@ H5Id Own(hid_t id, H5Id::CloseFn close, const std::string& message) {
 H5Id UntimedCreationList(hid_t list_class) {
   H5Id list = Own(H5Pcreate(list_class), H5Pclose, "HDF5: cannot create a property list");
   Check(H5Pset_obj_track_times(list.get(), false), "HDF5: cannot set object time tracking");
+  return list;
+}
+
+// Bob Jenkins' lookup3 hashlittle, as libhdf5 checksums its metadata (H5_checksum_lookup3)
+uint32_t Lookup3(const uint8_t* data, size_t length) {
+  const auto rotate = [](uint32_t x, int k) { return (x << k) | (x >> (32 - k)); };
+  const auto word = [](const uint8_t* p) {
+    return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24;
+  };
+  uint32_t a = 0xdeadbeef + static_cast<uint32_t>(length);
+  uint32_t b = a;
+  uint32_t c = a;
+  for (; length > 12; length -= 12, data += 12) {
+    a += word(data);
+    b += word(data + 4);
+    c += word(data + 8);
+    a -= c, a ^= rotate(c, 4), c += b;
+    b -= a, b ^= rotate(a, 6), a += c;
+    c -= b, c ^= rotate(b, 8), b += a;
+    a -= c, a ^= rotate(c, 16), c += b;
+    b -= a, b ^= rotate(a, 19), a += c;
+    c -= b, c ^= rotate(b, 4), b += a;
+  }
+  if (length == 0) return c;
+  uint8_t tail[12] = {};
+  std::copy(data, data + length, tail);
+  a += word(tail);
+  b += word(tail + 4);
+  c += word(tail + 8);
+  c ^= b, c -= rotate(b, 14);
+  a ^= c, a -= rotate(c, 11);
+  b ^= a, b -= rotate(a, 25);
+  c ^= b, c -= rotate(b, 16);
+  a ^= c, a -= rotate(c, 4);
+  b ^= a, b -= rotate(a, 14);
+  c ^= b, c -= rotate(b, 24);
+  return c;
+}
+
+// libhdf5 1.10's H5Fget_file_image clears a version-3 superblock's status flags ("open for
+// writing") in the copy but keeps the checksum of the flagged superblock, so the copy fails to
+// open; recompute the checksum (a no-op where libhdf5 got it right)
+void RepairSuperblockChecksum(std::string& bytes) {
+  constexpr size_t kVersionAt = 8;
+  constexpr size_t kOffsetSizeAt = 9;
+  if (bytes.size() < 12 || bytes[kVersionAt] != 3) return;
+  const size_t checksum_at = 12 + 4 * static_cast<uint8_t>(bytes[kOffsetSizeAt]);
+  if (bytes.size() < checksum_at + 4) return;
+  const uint32_t checksum = Lookup3(reinterpret_cast<const uint8_t*>(bytes.data()), checksum_at);
+  for (int i = 0; i < 4; ++i) bytes[checksum_at + i] = static_cast<char>(checksum >> (8 * i));
+}
+
+// a file access list for the core driver without backing store: the file lives in memory only
+H5Id InMemoryAccessList() {
+  H5Id list = Own(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "HDF5: cannot create a property list");
+  Check(H5Pset_fapl_core(list.get(), kImageIncrement, false),
+        "HDF5: cannot select the in-memory driver");
   return list;
 }
 
@@ -121,19 +203,42 @@ H5Id::~H5Id() {
   if (id_ >= 0 && close_ != nullptr) close_(id_);
 }
 
-void SilenceHdf5Errors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
-
-H5Id CreateHdf5File(const std::string& path) {
-  SilenceHdf5Errors();
-  H5Id create_list = UntimedCreationList(H5P_FILE_CREATE);
-  return Own(H5Fcreate(path.c_str(), H5F_ACC_EXCL, create_list.get(), H5P_DEFAULT), H5Fclose,
-             path + ": cannot create HDF5 file");
+void H5Id::Close(const std::string& what) {
+  if (id_ < 0 || close_ == nullptr) return;
+  Check(close_(std::exchange(id_, H5I_INVALID_HID)), what + ": close failed");
 }
 
-H5Id OpenHdf5File(const std::string& path) {
+void SilenceHdf5Errors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
+H5Id CreateHdf5Image(Hdf5Format format) {
   SilenceHdf5Errors();
-  return Own(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose,
-             path + ": not a readable HDF5 file (corrupt or truncated)");
+  H5Id access_list = InMemoryAccessList();
+  if (format == Hdf5Format::kChecksummed) {
+    Check(H5Pset_libver_bounds(access_list.get(), H5F_LIBVER_V110, H5F_LIBVER_V110),
+          "HDF5: cannot set the file format version");
+  }
+  H5Id create_list = UntimedCreationList(H5P_FILE_CREATE);
+  return Own(H5Fcreate(kImageName, H5F_ACC_EXCL, create_list.get(), access_list.get()), H5Fclose,
+             "HDF5: cannot create an in-memory file");
+}
+
+std::string Hdf5ImageBytes(hid_t file, const std::string& where) {
+  Check(H5Fflush(file, H5F_SCOPE_GLOBAL), where + ": cannot flush the HDF5 file");
+  const ssize_t size = Check(H5Fget_file_image(file, nullptr, 0), where + ": no file image");
+  std::string bytes(static_cast<size_t>(size), '\0');
+  Check(H5Fget_file_image(file, bytes.data(), bytes.size()), where + ": no file image");
+  RepairSuperblockChecksum(bytes);
+  return bytes;
+}
+
+H5Id OpenHdf5Image(const std::string& bytes, const std::string& where) {
+  SilenceHdf5Errors();
+  const std::string what = where + ": not a readable HDF5 file (corrupt or truncated)";
+  if (bytes.empty()) throw Error(what + ": empty file");
+  H5Id access_list = InMemoryAccessList();
+  Check(H5Pset_file_image(access_list.get(), const_cast<char*>(bytes.data()), bytes.size()),
+        "HDF5: cannot hand over the file image");
+  return Own(H5Fopen(kImageName, H5F_ACC_RDONLY, access_list.get()), H5Fclose, what);
 }
 
 H5Id CreateGroup(hid_t parent, const std::string& name, const std::string& where) {

@@ -1,7 +1,8 @@
-// Internal to data: RAII owners for HDF5 ids and the few array and attribute operations the
-// Minari layout needs. Every failure throws cfgail::Error prefixed by `where` (the file and the
-// group path, e.g. "d/data/main_data.hdf5: episode_3/observations/"); HDF5's own error printing
-// is switched off.
+// Internal to data: RAII owners for HDF5 ids, HDF5 files as bytes in memory (libhdf5 never
+// touches the disk: cfgail's own checked writes and reads do), and the few array and attribute
+// operations the Minari layout needs. Every failure throws cfgail::Error prefixed by `where` (the
+// file and the group path, e.g. "d/data/main_data.hdf5: episode_3/observations/") and followed by
+// libhdf5's innermost reason; HDF5's own error printing is switched off.
 #pragma once
 
 #include <hdf5.h>
@@ -12,7 +13,8 @@
 
 namespace cfgail::data {
 
-// Owns one HDF5 id and closes it with the matching H5Xclose.
+// Owns one HDF5 id and closes it with the matching H5Xclose: checked by Close, silently by the
+// destructor (which never throws), never twice.
 class H5Id {
  public:
   using CloseFn = herr_t (*)(hid_t);
@@ -25,6 +27,8 @@ class H5Id {
   ~H5Id();
 
   hid_t get() const { return id_; }
+  // Closes the id now; throws Error "<what>: close failed (<reason>)" when libhdf5 fails to.
+  void Close(const std::string& what);
 
  private:
   hid_t id_ = H5I_INVALID_HID;
@@ -34,9 +38,20 @@ class H5Id {
 // Turns off HDF5's printing of its error stack; our errors carry the message instead.
 void SilenceHdf5Errors();
 
-// files and groups; errors name the path, or `where` followed by the group's name
-H5Id CreateHdf5File(const std::string& path);
-H5Id OpenHdf5File(const std::string& path);
+// The file formats. kChecksummed is what cfgail writes: library-version bounds 1.10 (the earliest
+// in which every piece of file metadata, chunk indexes included, carries a checksum that libhdf5
+// verifies when reading; HDF5 >= 1.10 and so h5py read it). kEarliest is h5py's default and so
+// that of most third-party files: no metadata checksums.
+enum class Hdf5Format { kChecksummed, kEarliest };
+
+// A new, empty HDF5 file in memory (core driver, no backing store).
+H5Id CreateHdf5Image(Hdf5Format format);
+// The bytes of the in-memory file `file`, flushed first; `where` names it in errors.
+std::string Hdf5ImageBytes(hid_t file, const std::string& where);
+// Opens `bytes` (a whole HDF5 file) read-only from memory; errors name `where`.
+H5Id OpenHdf5Image(const std::string& bytes, const std::string& where);
+
+// groups; errors name `where` followed by the group's name
 H5Id CreateGroup(hid_t parent, const std::string& name, const std::string& where);
 // Opens group `name`; throws "<where><name>: missing group" when there is none.
 H5Id OpenGroup(hid_t parent, const std::string& name, const std::string& where);

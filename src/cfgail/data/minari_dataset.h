@@ -1,8 +1,10 @@
 // data: demonstration datasets in the Minari 0.5 layout. A dataset is a folder `<dir>/data/` with
 // `main_data.hdf5` (one group `episode_<i>` per episode) and `metadata.json` (Gymnasium space and
 // env-spec serialisation as JSON-encoded strings), so that Minari and h5py read our files and we
-// read theirs. Writing is atomic (staged next to the target, then renamed); reading validates
-// every group, shape, dtype and value and throws cfgail::Error naming the file, episode and field.
+// read theirs. Writing is atomic (staged next to the target, then exchanged) and never replaces
+// what cfgail did not write; reading verifies the file's checksum or contains libhdf5's crashes,
+// then validates every group, shape, dtype and value and throws cfgail::Error naming the file,
+// episode and field.
 #pragma once
 
 #include <filesystem>
@@ -38,14 +40,28 @@ std::string EnvSpecId(const std::string& env_name);
 // A name without a version comes back unchanged.
 std::string EnvNameFromSpecId(const std::string& spec_id);
 
-// Writes `<dir>/data/main_data.hdf5` and `<dir>/data/metadata.json`, replacing an existing
-// `<dir>/data`. Validates `info` and every episode first (dimensions, array sizes, T in
-// [1, max_episode_steps], finite values); on any error throws Error and leaves no output.
+// What WriteDataset may do with an existing `<dir>/data`: nothing, or replace a dataset that
+// cfgail wrote (recognised by its metadata.json). Anything else there is never replaced.
+enum class Overwrite { kNever, kOwnDataset };
+
+// Writes `<dir>/data/main_data.hdf5` (checksummed HDF5 metadata) and `<dir>/data/metadata.json`
+// (recording the HDF5 file's SHA-256). Validates `info` and every episode first (at least one,
+// dimensions, array sizes, T in [1, max_episode_steps], finite values) and refuses a `<dir>` that
+// is not a folder and a `<dir>/data` that `overwrite` does not allow replacing; on any error
+// throws Error and leaves no output, an old dataset intact. A replaced dataset is swapped out in
+// one atomic step: at every instant `<dir>/data` is the old or the new dataset, complete.
 void WriteDataset(const std::filesystem::path& dir, const DatasetInfo& info,
-                  const std::vector<Episode>& episodes);
+                  const std::vector<Episode>& episodes, Overwrite overwrite = Overwrite::kNever);
+
+// The target checks of WriteDataset alone, for callers that refuse before recording anything.
+void CheckDatasetTarget(const std::filesystem::path& dir, Overwrite overwrite);
 
 // Reads and validates the dataset in `<dir>/data/`. A non-empty `expected_env` (a task name or an
-// env-spec id) must match the dataset's env. Episodes without `infos/success` get empty `success`.
+// env-spec id) must match the dataset's env; the project's tasks must have their dimensions; a
+// dataset without episodes is an Error. main_data.hdf5 is verified against the SHA-256 its
+// metadata.json records before libhdf5 parses it; a file without one (third-party) is first read
+// in a child process, so that a crash of libhdf5 on a damaged file is an Error here. Episodes
+// without `infos/success` get empty `success`.
 Dataset ReadDataset(const std::filesystem::path& dir, const std::string& expected_env = "");
 
 // What `cfgail inspect` prints.

@@ -102,18 +102,32 @@ int BoxDim(const Json& space, const std::string& what) {
   return shape[0].get<int>();
 }
 
+// the project's tasks: Gymnasium-Robotics' entry point and the observation size (goals 3,
+// actions 4)
+struct Task {
+  const char* entry_point;
+  int obs_dim;
+};
+const std::map<std::string, Task>& Tasks() {
+  static const std::map<std::string, Task> kTasks = {
+      {"FetchReach", {"gymnasium_robotics.envs.fetch.reach:MujocoFetchReachEnv", 10}},
+      {"FetchPush", {"gymnasium_robotics.envs.fetch.push:MujocoFetchPushEnv", 25}},
+      {"FetchSlide", {"gymnasium_robotics.envs.fetch.slide:MujocoFetchSlideEnv", 25}},
+      {"FetchPickAndPlace",
+       {"gymnasium_robotics.envs.fetch.pick_and_place:MujocoFetchPickAndPlaceEnv", 25}}};
+  return kTasks;
+}
+constexpr int kTaskGoalDim = 3;
+constexpr int kTaskActionDim = 4;
+constexpr const char* kWriter = "cfgail";
+
 // Gymnasium-Robotics' registration of the project's tasks
 OrderedJson EnvSpecJson(const DatasetInfo& info) {
-  static const std::map<std::string, std::string> kEntryPoints = {
-      {"FetchReach", "gymnasium_robotics.envs.fetch.reach:MujocoFetchReachEnv"},
-      {"FetchPush", "gymnasium_robotics.envs.fetch.push:MujocoFetchPushEnv"},
-      {"FetchSlide", "gymnasium_robotics.envs.fetch.slide:MujocoFetchSlideEnv"},
-      {"FetchPickAndPlace",
-       "gymnasium_robotics.envs.fetch.pick_and_place:MujocoFetchPickAndPlaceEnv"}};
-  const auto entry = kEntryPoints.find(info.env_name);
+  const auto entry = Tasks().find(info.env_name);
   OrderedJson spec;
   spec["id"] = EnvSpecId(info.env_name);
-  spec["entry_point"] = entry == kEntryPoints.end() ? OrderedJson() : OrderedJson(entry->second);
+  spec["entry_point"] =
+      entry == Tasks().end() ? OrderedJson() : OrderedJson(entry->second.entry_point);
   spec["reward_threshold"] = nullptr;
   spec["nondeterministic"] = false;
   spec["max_episode_steps"] = info.max_episode_steps;
@@ -135,6 +149,16 @@ std::string AuthorFromJson(const Json& metadata, const std::string& where) {
     authors += (authors.empty() ? "" : "; ") + name.get<std::string>();
   }
   return authors;
+}
+
+// the optional main_data_sha256: 64 lowercase hex digits, or "" when the key is absent
+std::string Sha256FromJson(const Json& metadata, const std::string& where) {
+  if (!metadata.contains("main_data_sha256")) return "";
+  const std::string digest = JsonGet<std::string>(metadata, "main_data_sha256", where);
+  if (digest.size() != 64 || digest.find_first_not_of("0123456789abcdef") != std::string::npos) {
+    throw Error(where + ": key 'main_data_sha256' expected 64 hex digits, got '" + digest + "'");
+  }
+  return digest;
 }
 
 }  // namespace
@@ -166,7 +190,27 @@ Json MetadataToJson(const Metadata& metadata, double dataset_size_mb) {
               {"env_spec", PythonJsonDumps(EnvSpecJson(info))},
               {"algorithm_name", info.algorithm_name},
               {"author", info.author},
-              {"dataset_size", std::round(dataset_size_mb * 10.0) / 10.0}};
+              {"dataset_size", std::round(dataset_size_mb * 10.0) / 10.0},
+              {"written_by", kWriter},
+              {"main_data_sha256", metadata.main_data_sha256}};
+}
+
+bool WrittenByCfgail(const Json& json) {
+  return json.is_object() && json.value("written_by", Json()) == kWriter;
+}
+
+void CheckTaskDimensions(const DatasetInfo& info, const std::string& where) {
+  const auto task = Tasks().find(info.env_name);
+  if (task == Tasks().end()) return;
+  if (info.obs_dim != task->second.obs_dim || info.goal_dim != kTaskGoalDim ||
+      info.action_dim != kTaskActionDim) {
+    throw Error(where + ": " + EnvSpecId(info.env_name) + " has obs " +
+                std::to_string(task->second.obs_dim) + ", goal " + std::to_string(kTaskGoalDim) +
+                ", action " + std::to_string(kTaskActionDim) +
+                " dimensions, but the dataset's spaces give obs " + std::to_string(info.obs_dim) +
+                ", goal " + std::to_string(info.goal_dim) + ", action " +
+                std::to_string(info.action_dim));
+  }
 }
 
 Metadata MetadataFromJson(const Json& json, const std::string& where) {
@@ -180,6 +224,8 @@ Metadata MetadataFromJson(const Json& json, const std::string& where) {
   info.dataset_id = JsonGet<std::string>(json, "dataset_id", where);
   info.algorithm_name = json.value("algorithm_name", "");
   info.author = AuthorFromJson(json, where);
+  metadata.written_by_cfgail = WrittenByCfgail(json);
+  metadata.main_data_sha256 = Sha256FromJson(json, where);
 
   // dimensions from the spaces
   const Json observation_space = ParseEncoded(json, "observation_space", where);

@@ -1,12 +1,15 @@
-// WriteDataset: validate everything, write the HDF5 file and metadata.json into a staged folder
-// next to the target, then rename the staged data/ into place.
+// WriteDataset: validate everything, refuse a target cfgail may not replace, encode the HDF5 file
+// in memory, write it and metadata.json (with the file's SHA-256) into a staged folder next to
+// the target, then promote the staged data/ over the target's in one atomic exchange.
 #include <filesystem>
 #include <system_error>
 
 #include "cfgail/core/error.h"
 #include "cfgail/core/files.h"
+#include "cfgail/core/json.h"
+#include "cfgail/core/sha256.h"
 #include "cfgail/data/episode_check.h"
-#include "cfgail/data/hdf5_io.h"
+#include "cfgail/data/episode_hdf5.h"
 #include "cfgail/data/minari_dataset.h"
 #include "cfgail/data/minari_metadata.h"
 
@@ -23,54 +26,51 @@ void ValidateInfo(const DatasetInfo& info, const std::string& where) {
                 std::to_string(info.obs_dim) + ", " + std::to_string(info.goal_dim) + ", " +
                 std::to_string(info.action_dim) + ", " + std::to_string(info.max_episode_steps));
   }
+  CheckTaskDimensions(info, where);
 }
 
-// one group episode_<index> with Minari's attributes and datasets
-void WriteEpisode(hid_t file, int index, const Episode& episode, const std::string& file_where) {
-  const std::string name = "episode_" + std::to_string(index);
-  const std::string where = file_where + name + "/";
-  H5Id group = CreateGroup(file, name, file_where);
-  WriteInt64Attr(group.get(), "id", index, where);
-  WriteInt64Attr(group.get(), "total_steps", episode.Steps(), where);
-  WriteUint64Attr(group.get(), "seed", episode.seed, where);
-
-  // the dict observation, one dataset per key
-  const hsize_t steps = episode.Steps();
-  const hsize_t goal_dim = episode.goal_dim;
-  H5Id observations = CreateGroup(group.get(), "observations", where);
-  const std::string obs_where = where + "observations/";
-  WriteDoubles(observations.get(), "observation", episode.observations,
-               {steps + 1, hsize_t(episode.obs_dim)}, obs_where);
-  WriteDoubles(observations.get(), "achieved_goal", episode.achieved_goals, {steps + 1, goal_dim},
-               obs_where);
-  WriteDoubles(observations.get(), "desired_goal", episode.desired_goals, {steps + 1, goal_dim},
-               obs_where);
-
-  // per-step arrays
-  WriteDoubles(group.get(), "actions", episode.actions, {steps, hsize_t(episode.action_dim)},
-               where);
-  WriteDoubles(group.get(), "rewards", episode.rewards, {steps}, where);
-  WriteBools(group.get(), "terminations", episode.terminations, where);
-  WriteBools(group.get(), "truncations", episode.truncations, where);
-  if (!episode.success.empty()) {
-    H5Id infos = CreateGroup(group.get(), "infos", where);
-    WriteBools(infos.get(), "success", episode.success, where + "infos/");
+// whether `data` holds a metadata.json that cfgail wrote (its other keys valid or not)
+bool IsCfgailDataset(const fs::path& data) {
+  try {
+    return WrittenByCfgail(ReadJsonFile(data / kMetadataFileName));
+  } catch (const Error&) {
+    return false;
   }
 }
 
-// writes main_data.hdf5 at `path`; errors name `shown_path`, the file's final place
-void WriteHdf5(const fs::path& path, const std::vector<Episode>& episodes,
-               const std::string& shown_path) {
-  H5Id file = CreateHdf5File(path.string());
-  for (size_t i = 0; i < episodes.size(); ++i) {
-    WriteEpisode(file.get(), static_cast<int>(i), episodes[i], shown_path + ": ");
-  }
+// writes the staged data/ folder and promotes it to `target`/data
+void StageAndPromote(const fs::path& staged, const fs::path& target, const std::string& bytes,
+                     const Metadata& metadata) {
+  const fs::path staged_data = staged / kDataFolder;
+  fs::create_directories(staged_data);
+  WriteFileAtomic(staged_data / kHdf5FileName, bytes);
+  WriteJsonFile(staged_data / kMetadataFileName, MetadataToJson(metadata, bytes.size() / 1e6));
+  fs::create_directories(target);
+  ReplaceWith(staged_data, target / kDataFolder);
 }
 
 }  // namespace
 
+void CheckDatasetTarget(const fs::path& dir, Overwrite overwrite) {
+  const fs::path target = dir.has_filename() ? dir : dir.parent_path();
+  std::error_code error;
+  const fs::file_status status = fs::symlink_status(target, error);
+  if (!fs::exists(status)) return;
+  if (!fs::is_directory(status)) {
+    throw Error(target.string() + ": exists and is not a folder (expected a dataset folder)");
+  }
+  const fs::path data = target / kDataFolder;
+  if (!fs::exists(fs::symlink_status(data, error))) return;
+  if (!fs::is_directory(fs::symlink_status(data, error)) || !IsCfgailDataset(data)) {
+    throw Error(data.string() + ": exists and is not a dataset written by cfgail; not replaced");
+  }
+  if (overwrite != Overwrite::kOwnDataset) {
+    throw Error(data.string() + ": a dataset exists already; not replaced (--force replaces it)");
+  }
+}
+
 void WriteDataset(const fs::path& dir, const DatasetInfo& info,
-                  const std::vector<Episode>& episodes) {
+                  const std::vector<Episode>& episodes, Overwrite overwrite) {
   // "x/" names the folder x
   const fs::path target = dir.has_filename() ? dir : dir.parent_path();
   const fs::path hdf5_target = target / kDataFolder / kHdf5FileName;
@@ -78,33 +78,45 @@ void WriteDataset(const fs::path& dir, const DatasetInfo& info,
   // validate everything before touching the disk
   if (target.empty()) throw Error("WriteDataset: empty dataset folder name");
   ValidateInfo(info, target.string());
+  if (episodes.empty()) throw Error(target.string() + ": no episodes to write");
   int64_t total_steps = 0;
   for (size_t i = 0; i < episodes.size(); ++i) {
     ValidateEpisode(episodes[i], info,
                     hdf5_target.string() + ": episode_" + std::to_string(i) + "/");
     total_steps += episodes[i].Steps();
   }
+  CheckDatasetTarget(target, overwrite);
+  const std::string bytes =
+      EncodeEpisodes(episodes, Hdf5Format::kChecksummed, hdf5_target.string() + ": ");
+  const Metadata metadata{info, static_cast<int64_t>(episodes.size()), total_steps,
+                          Sha256Hex(bytes), true};
 
-  // stage next to the target folder so the final rename stays on one file system
+  // stage next to the target folder so the final exchange stays on one file system
+  RemoveStaleStaging(target);
+  const bool target_existed = fs::exists(target);
   const fs::path staged = TempSibling(target);
-  const fs::path staged_data = staged / kDataFolder;
-  try {
-    fs::create_directories(staged_data);
-    WriteHdf5(staged_data / kHdf5FileName, episodes, hdf5_target.string());
-    const Metadata metadata{info, static_cast<int64_t>(episodes.size()), total_steps};
-    const double size_mb = fs::file_size(staged_data / kHdf5FileName) / 1e6;
-    WriteJsonFile(staged_data / kMetadataFileName, MetadataToJson(metadata, size_mb));
-    ReplaceWith(staged_data, target / kDataFolder);
-    fs::remove_all(staged);
-  } catch (...) {
-    // leave nothing behind, and report file-system failures as Error
+  // on failure leave nothing behind (a target folder made here only while still empty); errors
+  // name the files at their final place
+  const auto clean_up = [&] {
     std::error_code ignored;
     fs::remove_all(staged, ignored);
-    try {
-      throw;
-    } catch (const fs::filesystem_error& e) {
-      throw Error(target.string() + ": cannot write dataset (" + e.what() + ")");
-    }
+    if (!target_existed) fs::remove(target, ignored);
+  };
+  try {
+    StageAndPromote(staged, target, bytes, metadata);
+    fs::remove_all(staged);
+  } catch (const fs::filesystem_error& e) {
+    clean_up();
+    throw Error(target.string() + ": cannot write dataset (" + e.code().message() + ")");
+  } catch (const Error& e) {
+    clean_up();
+    std::string message = e.what();
+    const size_t at = message.find(staged.string());
+    if (at != std::string::npos) message.replace(at, staged.string().size(), target.string());
+    throw Error(message);
+  } catch (...) {
+    clean_up();
+    throw;
   }
 }
 
