@@ -55,6 +55,9 @@ void CheckDatasetTarget(const fs::path& dir, Overwrite overwrite) {
   const fs::path target = dir.has_filename() ? dir : dir.parent_path();
   std::error_code error;
   const fs::file_status status = fs::symlink_status(target, error);
+  if (error && error != std::errc::no_such_file_or_directory) {
+    throw Error(target.string() + ": cannot write dataset (" + error.message() + ")");
+  }
   if (!fs::exists(status)) return;
   if (!fs::is_directory(status)) {
     throw Error(target.string() + ": exists and is not a folder (expected a dataset folder)");
@@ -93,7 +96,8 @@ void WriteDataset(const fs::path& dir, const DatasetInfo& info,
 
   // stage next to the target folder so the final exchange stays on one file system
   RemoveStaleStaging(target);
-  const bool target_existed = fs::exists(target);
+  std::error_code missing;
+  const bool target_existed = fs::exists(target, missing);
   const fs::path staged = TempSibling(target);
   // on failure leave nothing behind (a target folder made here only while still empty); errors
   // name the files at their final place
