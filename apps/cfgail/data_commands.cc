@@ -35,6 +35,7 @@ void AddDemosCommand(CLI::App& app) {
   auto seed = std::make_shared<uint64_t>(0);
   auto out = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
+  auto force = std::make_shared<bool>(false);
   cmd->add_option("--env", *env_name, "Task: FetchReach, FetchPush, FetchPickAndPlace, FetchSlide")
       ->capture_default_str();
   cmd->add_option("--episodes", *episodes, "Number of episodes to record (> 0)")
@@ -43,10 +44,15 @@ void AddDemosCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--out", *out, "Dataset folder to write (<out>/data/main_data.hdf5)")->required();
   cmd->add_flag("--json", *json, "Print one JSON object (episodes, steps, success_rate) on stdout");
+  cmd->add_flag("--force", *force,
+                "Replace an existing dataset that cfgail wrote at <out>/data (anything else "
+                "there is never replaced)");
   cmd->callback([=] {
     if (*episodes <= 0) {
       throw Error("--episodes must be a positive integer, got " + std::to_string(*episodes));
     }
+    const auto overwrite = *force ? data::Overwrite::kOwnDataset : data::Overwrite::kNever;
+    data::CheckDatasetTarget(*out, overwrite);
     auto env = env::MakeEnv(*env_name);
     auto expert = expert::MakeExpert(*env);
     // record with a progress line, one episode at a time
@@ -59,7 +65,7 @@ void AddDemosCommand(CLI::App& app) {
       progress.Update(i + 1, "success " + std::to_string(successes) + "/" + std::to_string(i + 1));
     }
     progress.Finish();
-    data::WriteDataset(*out, train::DatasetInfoFor(*env, expert->Name()), recorded);
+    data::WriteDataset(*out, train::DatasetInfoFor(*env, expert->Name()), recorded, overwrite);
     const data::DatasetSummary summary = data::Summarise(data::ReadDataset(*out, *env_name));
     if (!*json) std::printf("wrote %s\n", out->c_str());
     PrintSummary(summary, *json);

@@ -8,3 +8,7 @@ set_tests_properties(SweepTest.RunsSkipsAndShares PROPERTIES LABELS unit TIMEOUT
 add_test(NAME FiguresTest.TableAndCurvesFromRunDirs
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/figures_test.sh ${CFGAIL_PYTHON} ${PROJECT_SOURCE_DIR})
 set_tests_properties(FiguresTest.TableAndCurvesFromRunDirs PROPERTIES LABELS unit TIMEOUT 120)
+add_test(NAME BadInputsTest.OneClearLineAndNothingTouched
+         COMMAND ${CFGAIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs_test.py
+                 $<TARGET_FILE:cfgail>)
+set_tests_properties(BadInputsTest.OneClearLineAndNothingTouched PROPERTIES LABELS unit TIMEOUT 300)

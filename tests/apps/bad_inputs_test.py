@@ -1,0 +1,270 @@
+"""Bad inputs to the cfgail command line, as a table. Each row runs one command in a fresh folder
+(also its working directory) laid out with the fixtures it names, and expects:
+  - the exit code (1 for bad input),
+  - exactly one stderr line (progress lines aside), matching the row's pattern,
+  - no file or folder left that was not there before, and every file that was there
+    byte-identical (SHA-256) afterwards.
+
+usage: bad_inputs_test.py CFGAIL_BINARY
+
+To add rows (train, eval, bench, ...), append to ROWS; a row needing a new fixture adds it to
+FIXTURES. Row keys:
+  name    unique, shown in the report
+  args    the command line after `cfgail`, split like a shell; {dir} is the row's folder
+  stderr  a regular expression the one stderr line must contain (re.search)
+  setup   fixture names, laid out in order (see FIXTURES)
+  exit    expected exit code, 1 unless given
+  tmpfs   True: the row's folder is a 64 KiB tmpfs (root only; skipped with a message otherwise)
+"""
+import hashlib
+import json
+import os
+import re
+import shlex
+import shutil
+import subprocess
+import sys
+import tempfile
+
+H5 = "dataset/data/main_data.hdf5"
+META = "dataset/data/metadata.json"
+DEMOS = "demos --env FetchReach --episodes 1 --out"
+
+ROWS = [
+    # cfgail demos: arguments
+    dict(name="demos unknown env", args="demos --env FetchJump --episodes 2 --out {dir}/out",
+         stderr=r"FetchJump"),
+    dict(name="demos zero episodes", args="demos --env FetchReach --episodes 0 --out {dir}/out",
+         stderr=r"--episodes must be a positive integer, got 0"),
+    dict(name="demos negative episodes", args="demos --episodes -2 --out {dir}/out",
+         stderr=r"--episodes must be a positive integer, got -2"),
+    # cfgail demos: outputs it must not replace
+    dict(name="demos over a foreign data/", args=DEMOS + " {dir}/out", setup=["foreign_data"],
+         stderr=r"out/data: exists and is not a dataset written by cfgail; not replaced"),
+    dict(name="demos --force over a foreign data/", args=DEMOS + " {dir}/out --force",
+         setup=["foreign_data"], stderr=r"out/data: exists and is not a dataset written by cfgail"),
+    dict(name="demos --out . over ./data", args=DEMOS + " .", setup=["cwd_data"],
+         stderr=r"^cfgail: error: \./data: exists and is not a dataset written by cfgail"),
+    dict(name="demos over a Minari dataset", args=DEMOS + " {dir}/dataset --force",
+         setup=["dataset", "not_ours"],
+         stderr=r"dataset/data: exists and is not a dataset written"),
+    dict(name="demos over own dataset without --force", args=DEMOS + " {dir}/dataset",
+         setup=["dataset"],
+         stderr=r"dataset/data: a dataset exists already; not replaced \(--force"),
+    dict(name="demos onto a file", args=DEMOS + " {dir}/out", setup=["out_file"],
+         stderr=r"out: exists and is not a folder"),
+    dict(name="demos under a file", args=DEMOS + " {dir}/out/sub", setup=["out_file"],
+         stderr=r"out/sub: cannot write dataset \(Not a directory\)"),
+    dict(name="demos name too long", args=DEMOS + " {dir}/" + "n" * 256,
+         stderr=r"File name too long"),
+    dict(name="demos on a full disk", args="demos --env FetchReach --episodes 40 --out {dir}/out",
+         tmpfs=True, stderr=r"main_data.hdf5: .*No space left on device"),
+    # cfgail inspect: folders and files
+    dict(name="inspect missing folder", args="inspect {dir}/nothing",
+         stderr=r"nothing: missing \(expected a dataset folder\)"),
+    dict(name="inspect a file", args="inspect {dir}/out", setup=["out_file"],
+         stderr=r"out: missing \(expected a dataset folder\)"),
+    dict(name="inspect folder without data/", args="inspect {dir}", stderr=r"/data: missing"),
+    dict(name="inspect without metadata.json", args="inspect {dir}/dataset",
+         setup=["dataset", "no_metadata"], stderr=r"metadata.json: missing"),
+    dict(name="inspect without main_data.hdf5", args="inspect {dir}/dataset",
+         setup=["dataset", "no_hdf5"], stderr=r"main_data.hdf5: missing"),
+    dict(name="inspect main_data.hdf5 a folder", args="inspect {dir}/dataset",
+         setup=["dataset", "hdf5_folder"], stderr=r"main_data.hdf5: missing"),
+    # cfgail inspect: damaged files
+    dict(name="inspect garbage hdf5", args="inspect {dir}/dataset", setup=["dataset", "garbage"],
+         stderr=r"main_data.hdf5: damaged \(sha256 [0-9a-f]{64}, but .*metadata.json records"),
+    dict(name="inspect flipped byte", args="inspect {dir}/dataset", setup=["dataset", "flip"],
+         stderr=r"main_data.hdf5: damaged \(sha256"),
+    dict(name="inspect garbage hdf5 without checksum", args="inspect {dir}/dataset",
+         setup=["dataset", "not_ours", "garbage"], stderr=r"main_data.hdf5: not a readable HDF5"),
+    dict(name="inspect truncated hdf5 without checksum", args="inspect {dir}/dataset",
+         setup=["dataset", "not_ours", "truncate"], stderr=r"main_data.hdf5: "),
+    dict(name="inspect empty hdf5 without checksum", args="inspect {dir}/dataset",
+         setup=["dataset", "not_ours", "empty_hdf5"], stderr=r"main_data.hdf5: not a readable"),
+    dict(name="inspect damaged superblock without checksum", args="inspect {dir}/dataset",
+         setup=["dataset", "not_ours", "superblock"], stderr=r"main_data.hdf5: "),
+    dict(name="inspect metadata not JSON", args="inspect {dir}/dataset",
+         setup=["dataset", "json_garbage"], stderr=r"metadata.json: not valid JSON"),
+    dict(name="inspect metadata missing key", args="inspect {dir}/dataset",
+         setup=["dataset", "json_no_total_steps"], stderr=r"metadata.json: key 'total_steps'"),
+    dict(name="inspect metadata checksum not hex", args="inspect {dir}/dataset",
+         setup=["dataset", "json_bad_sha"], stderr=r"main_data_sha256' expected 64 hex digits"),
+    dict(name="inspect dataset without episodes", args="inspect {dir}/dataset",
+         setup=["dataset", "json_no_episodes"],
+         stderr=r"metadata.json: the dataset has no episodes"),
+    dict(name="inspect total_steps disagrees", args="inspect {dir}/dataset",
+         setup=["dataset", "json_steps_99"], stderr=r"holds 100 steps, but .* total_steps 99"),
+    # cfgail inspect: the wrong task
+    dict(name="inspect --env other task", args="inspect {dir}/dataset --env FetchPush",
+         setup=["dataset"], stderr=r"recorded on 'FetchReach-v4', expected env 'FetchPush'"),
+    dict(name="inspect dims of another task", args="inspect {dir}/dataset --env FetchPush",
+         setup=["dataset", "claims_push"],
+         stderr=r"metadata.json: FetchPush-v4 has obs 25, goal 3, action 4 dimensions, but the "
+                r"dataset's spaces give obs 10"),
+]
+
+
+# fixtures: each lays something out in the row's folder `d`, using the template dataset `t`
+
+def edit_metadata(d, edit):
+    path = os.path.join(d, META)
+    with open(path) as f:
+        metadata = json.load(f)
+    edit(metadata)
+    with open(path, "w") as f:
+        json.dump(metadata, f, indent=2)
+
+
+def edit_hdf5(d, edit):
+    path = os.path.join(d, H5)
+    with open(path, "rb") as f:
+        data = bytearray(f.read())
+    with open(path, "wb") as f:
+        f.write(edit(data))
+
+
+def write(path, text):
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "w") as f:
+        f.write(text)
+
+
+def flip_middle(data):
+    data[len(data) // 2] ^= 0x10
+    return data
+
+
+def damage_superblock(data):
+    data[8:40] = bytes(range(200, 232))
+    return data
+
+
+def claim_push(metadata):
+    metadata["env_spec"] = metadata["env_spec"].replace("FetchReach-v4", "FetchPush-v4")
+
+
+FIXTURES = {
+    "dataset": lambda d, t: shutil.copytree(t, os.path.join(d, "dataset")),
+    "foreign_data": lambda d, t: write(os.path.join(d, "out", "data", "notes.txt"), "mine\n"),
+    "cwd_data": lambda d, t: write(os.path.join(d, "data", "notes.txt"), "mine\n"),
+    "out_file": lambda d, t: write(os.path.join(d, "out"), "a file\n"),
+    "not_ours": lambda d, t: edit_metadata(
+        d, lambda m: [m.pop("written_by"), m.pop("main_data_sha256")]),
+    "no_metadata": lambda d, t: os.remove(os.path.join(d, META)),
+    "no_hdf5": lambda d, t: os.remove(os.path.join(d, H5)),
+    "hdf5_folder": lambda d, t: [os.remove(os.path.join(d, H5)), os.mkdir(os.path.join(d, H5))],
+    "garbage": lambda d, t: edit_hdf5(d, lambda data: b"this is not an HDF5 file"),
+    "flip": lambda d, t: edit_hdf5(d, flip_middle),
+    "truncate": lambda d, t: edit_hdf5(d, lambda data: data[:len(data) // 2]),
+    "empty_hdf5": lambda d, t: edit_hdf5(d, lambda data: b""),
+    "superblock": lambda d, t: edit_hdf5(d, damage_superblock),
+    "json_garbage": lambda d, t: write(os.path.join(d, META), '{"dataset_id": '),
+    "json_no_total_steps": lambda d, t: edit_metadata(d, lambda m: m.pop("total_steps")),
+    "json_bad_sha": lambda d, t: edit_metadata(d, lambda m: m.update(main_data_sha256="abc")),
+    "json_no_episodes": lambda d, t: edit_metadata(
+        d, lambda m: m.update(total_episodes=0, total_steps=0)),
+    "json_steps_99": lambda d, t: edit_metadata(d, lambda m: m.update(total_steps=99)),
+    "claims_push": lambda d, t: edit_metadata(d, claim_push),
+}
+
+# "<what> N/M  ...  elapsed ...  ETA ..." lines of the progress line, not counted as errors
+PROGRESS = re.compile(r"^\S+ \d+/\d+ .* elapsed \S+ +ETA ")
+
+
+def snapshot(folder):
+    """Every entry under `folder`: files with their SHA-256, folders and links as such."""
+    entries = {}
+    for root, dirs, files in os.walk(folder):
+        for name in dirs + files:
+            path = os.path.join(root, name)
+            rel = os.path.relpath(path, folder)
+            if os.path.islink(path) or os.path.isdir(path):
+                entries[rel] = "folder" if os.path.isdir(path) else "link"
+            else:
+                with open(path, "rb") as f:
+                    entries[rel] = hashlib.sha256(f.read()).hexdigest()
+    return entries
+
+
+def can_mount_tmpfs(probe):
+    if os.geteuid() != 0:
+        return False
+    os.makedirs(probe, exist_ok=True)
+    if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=64k", "tmpfs", probe],
+                      capture_output=True).returncode != 0:
+        return False
+    subprocess.run(["umount", probe], check=True)
+    return True
+
+
+def check_row(row, binary, template, folder):
+    """Runs one row in `folder` (made, laid out); returns a list of problems."""
+    for name in row.get("setup", []):
+        FIXTURES[name](folder, template)
+    before = snapshot(folder)
+    args = [part.replace("{dir}", folder) for part in shlex.split(row["args"])]
+    try:
+        result = subprocess.run([binary] + args, cwd=folder, capture_output=True, text=True,
+                                timeout=300)
+    except subprocess.TimeoutExpired:
+        return ["timed out after 300 s"]
+    problems = []
+    if result.returncode != row.get("exit", 1):
+        problems.append(f"exit code {result.returncode}, expected {row.get('exit', 1)}")
+    lines = [l for l in result.stderr.splitlines() if not PROGRESS.match(l)]
+    if len(lines) != 1:
+        problems.append(f"{len(lines)} stderr lines, expected 1: {lines}")
+    elif not re.search(row["stderr"], lines[0]):
+        problems.append(f"stderr {lines[0]!r} does not match {row['stderr']!r}")
+    after = snapshot(folder)
+    for rel in sorted(set(before) | set(after)):
+        if before.get(rel) != after.get(rel):
+            state = "left behind" if rel not in before else (
+                "removed" if rel not in after else "changed")
+            problems.append(f"{rel} {state}")
+    return problems
+
+
+def make_template(binary, root):
+    """A valid FetchReach dataset of 2 episodes (100 steps) written by cfgail."""
+    template = os.path.join(root, "template")
+    subprocess.run([binary, "demos", "--env", "FetchReach", "--episodes", "2", "--out", template],
+                   check=True, capture_output=True)
+    return template
+
+
+def main():
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    binary = os.path.abspath(sys.argv[1])
+    names = [row["name"] for row in ROWS]
+    assert len(names) == len(set(names)), "row names must be unique"
+    failed = 0
+    with tempfile.TemporaryDirectory(prefix="cfgail_bad_inputs_") as root:
+        template = make_template(binary, root)
+        tmpfs = can_mount_tmpfs(os.path.join(root, "probe"))
+        for i, row in enumerate(ROWS):
+            folder = os.path.join(root, f"row{i}")
+            os.makedirs(folder)
+            if row.get("tmpfs"):
+                if not tmpfs:
+                    print(f"SKIP  {row['name']}: cannot mount a tmpfs (needs root)")
+                    continue
+                subprocess.run(["mount", "-t", "tmpfs", "-o", "size=64k", "tmpfs", folder],
+                               check=True)
+            try:
+                problems = check_row(row, binary, template, folder)
+            finally:
+                if row.get("tmpfs"):
+                    subprocess.run(["umount", folder], check=True)
+            print(("FAIL  " if problems else "ok    ") + row["name"])
+            for problem in problems:
+                print(f"        {problem}")
+            failed += bool(problems)
+    print(f"bad_inputs_test: {len(ROWS) - failed} of {len(ROWS)} rows passed")
+    sys.exit(1 if failed else 0)
+
+
+if __name__ == "__main__":
+    main()
