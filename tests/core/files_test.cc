@@ -8,36 +8,17 @@
 #include <algorithm>
 #include <chrono>
 #include <fstream>
-#include <functional>
 #include <vector>
 
 #include "cfgail/core/error.h"
 #include "cfgail/core/json.h"
-#include "tests/folder_fixtures.h"
+#include "tests/test_fixtures.h"
 
 namespace cfgail {
 namespace {
 namespace fs = std::filesystem;
 
-fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("cfgail_files_test_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-// expects `action` to throw Error whose message holds every one of `parts`
-void ExpectError(const std::function<void()>& action, std::initializer_list<std::string> parts) {
-  try {
-    action();
-    ADD_FAILURE() << "expected cfgail::Error";
-  } catch (const Error& e) {
-    for (const std::string& part : parts) {
-      EXPECT_NE(std::string(e.what()).find(part), std::string::npos)
-          << "message '" << e.what() << "' lacks '" << part << "'";
-    }
-  }
-}
+fs::path FreshDir(const std::string& name) { return FreshTempDir("cfgail_files_test_" + name); }
 
 TEST(FilesTest, AtomicWriteLeavesOnlyTheTarget) {
   const fs::path dir = FreshDir("atomic");

@@ -8,27 +8,13 @@
 
 #include "cfgail/core/error.h"
 #include "cfgail/core/files.h"
+#include "tests/test_fixtures.h"
 
 namespace cfgail {
 namespace {
 namespace fs = std::filesystem;
 
-fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("cfgail_run_lock_test_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-// the message of the Error `action` throws, or "" when it throws none
-std::string ErrorOf(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+fs::path FreshDir(const std::string& name) { return FreshTempDir("cfgail_run_lock_test_" + name); }
 
 TEST(RunLockTest, SecondProcessIsRefusedUntilTheHolderDies) {
   const fs::path dir = FreshDir("holder");
@@ -45,26 +31,24 @@ TEST(RunLockTest, SecondProcessIsRefusedUntilTheHolderDies) {
   }
   char byte = 0;
   ASSERT_EQ(read(ready[0], &byte, 1), 1);
-  const std::string refused = ErrorOf([&] { RunLock lock(dir); });
-  EXPECT_NE(refused.find(dir.string()), std::string::npos) << refused;
-  EXPECT_NE(refused.find("pid " + std::to_string(child)), std::string::npos) << refused;
+  ExpectError([&] { RunLock lock(dir); },
+              {dir.string() + ": in use by another process (pid " + std::to_string(child) + ")"});
   // a killed holder leaves the file but not the lock
   kill(child, SIGKILL);
   waitpid(child, nullptr, 0);
   {
     const RunLock lock(dir);
     EXPECT_EQ(ReadFile(dir / ".lock"), std::to_string(getpid()) + "\n");
-    EXPECT_NE(ErrorOf([&] { RunLock again(dir); }).find("in use"), std::string::npos);
+    ExpectError([&] { RunLock again(dir); }, {"in use"});
   }
-  EXPECT_EQ(ErrorOf([&] { RunLock after_release(dir); }), "");
+  EXPECT_NO_THROW(RunLock after_release(dir));
   close(ready[0]);
   close(ready[1]);
 }
 
 TEST(RunLockTest, MissingFolderNamesThePath) {
-  const std::string message = ErrorOf([] { RunLock lock("/nonexistent/cfgail_run"); });
-  EXPECT_NE(message.find("/nonexistent/cfgail_run/.lock"), std::string::npos) << message;
-  EXPECT_NE(message.find("No such file or directory"), std::string::npos) << message;
+  ExpectError([] { RunLock lock("/nonexistent/cfgail_run"); },
+              {"/nonexistent/cfgail_run/.lock", "No such file or directory"});
 }
 
 }  // namespace

@@ -10,7 +10,7 @@
 #include "cfgail/core/sha256.h"
 #include "cfgail/data/minari_dataset.h"
 #include "dataset_fixtures.h"
-#include "tests/folder_fixtures.h"
+#include "tests/test_fixtures.h"
 
 namespace cfgail::data {
 namespace {

@@ -7,7 +7,6 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
-#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -16,6 +15,7 @@
 #include "cfgail/core/sha256.h"
 #include "cfgail/data/hdf5_io.h"
 #include "cfgail/data/minari_dataset.h"
+#include "tests/test_fixtures.h"
 
 namespace cfgail::data {
 
@@ -23,10 +23,7 @@ namespace fs = std::filesystem;
 
 // an empty folder under the system temp folder
 inline fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("cfgail_data_test_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return FreshTempDir("cfgail_data_test_" + name);
 }
 
 inline DatasetInfo MakeInfo(int obs_dim, const std::string& env_name = "FetchPush") {
@@ -103,20 +100,6 @@ inline void ReplaceDoubles(hid_t file, const std::string& path, const std::vecto
   ASSERT_GE(H5Ldelete(file, path.c_str(), H5P_DEFAULT), 0);
   const H5Id parent(H5Gopen2(file, link.parent_path().c_str(), H5P_DEFAULT), H5Gclose);
   WriteDoubles(parent.get(), link.filename().string(), values, shape, path);
-}
-
-// expects `action` to throw Error whose message holds every one of `parts`
-inline void ExpectError(const std::function<void()>& action,
-                        std::initializer_list<std::string> parts) {
-  try {
-    action();
-    ADD_FAILURE() << "expected cfgail::Error";
-  } catch (const Error& e) {
-    for (const std::string& part : parts) {
-      EXPECT_NE(std::string(e.what()).find(part), std::string::npos)
-          << "message '" << e.what() << "' lacks '" << part << "'";
-    }
-  }
 }
 
 }  // namespace cfgail::data

@@ -13,7 +13,7 @@
 #include "cfgail/core/sha256.h"
 #include "cfgail/data/episode_hdf5.h"
 #include "dataset_fixtures.h"
-#include "tests/folder_fixtures.h"
+#include "tests/test_fixtures.h"
 
 namespace cfgail::data {
 namespace {

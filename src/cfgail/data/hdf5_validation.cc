@@ -16,9 +16,11 @@
 namespace cfgail::data {
 namespace {
 
-// the child: quiet, bounded in time even if the parent dies, no exit handlers of the parent's
-// libraries (LibTorch's included) run: _exit
+// the child: dies by a fault's own signal (no crash handler of the parent's libraries or a
+// sanitizer's runs), is quiet, bounded in time even if the parent dies, and runs no exit handlers
+// of the parent's libraries (LibTorch's included): _exit
 [[noreturn]] void RunChild(const std::function<void()>& walk, std::chrono::milliseconds timeout) {
+  for (const int fault : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) std::signal(fault, SIG_DFL);
   prctl(PR_SET_PDEATHSIG, SIGKILL);
   alarm(static_cast<unsigned>(timeout.count() / 1000 + 2));
   const int null = open("/dev/null", O_WRONLY | O_CLOEXEC);

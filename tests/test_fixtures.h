@@ -1,14 +1,42 @@
-// Shared by the tests of files and datasets: a folder's listing, and a small tmpfs for full disks.
+// Shared by the tests of core and data: fresh folders and their listings, expected errors, and a
+// small tmpfs for full disks.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <sys/mount.h>
 
 #include <algorithm>
 #include <filesystem>
+#include <functional>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
+#include "cfgail/core/error.h"
+
 namespace cfgail {
+
+// an empty folder `name` under the system temp folder
+inline std::filesystem::path FreshTempDir(const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+// expects `action` to throw Error whose message holds every one of `parts`
+inline void ExpectError(const std::function<void()>& action,
+                        std::initializer_list<std::string> parts) {
+  try {
+    action();
+    ADD_FAILURE() << "expected cfgail::Error";
+  } catch (const Error& e) {
+    for (const std::string& part : parts) {
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos)
+          << "message '" << e.what() << "' lacks '" << part << "'";
+    }
+  }
+}
 
 // the names in `dir`, sorted
 inline std::vector<std::string> Names(const std::filesystem::path& dir) {
@@ -26,8 +54,7 @@ class SmallTmpfs {
  public:
   explicit SmallTmpfs(const std::string& name)
       : dir_(std::filesystem::temp_directory_path() / ("cfgail_tmpfs_" + name)) {
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
+    FreshTempDir(dir_.filename());
     mounted_ = mount("tmpfs", dir_.c_str(), "tmpfs", 0, "size=64k") == 0;
   }
   ~SmallTmpfs() {
