@@ -1,5 +1,5 @@
 // Shared by the data tests: synthetic episodes, fresh folders, and in-place edits of a written
-// main_data.hdf5 through the HDF5 C API.
+// main_data.hdf5 through the HDF5 C API (its checksum in metadata.json updated to match).
 #pragma once
 
 #include <gtest/gtest.h>
@@ -7,13 +7,15 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
-#include <initializer_list>
 #include <string>
 #include <vector>
 
 #include "cfgail/core/error.h"
+#include "cfgail/core/json.h"
+#include "cfgail/core/sha256.h"
 #include "cfgail/data/hdf5_io.h"
 #include "cfgail/data/minari_dataset.h"
+#include "tests/test_fixtures.h"
 
 namespace cfgail::data {
 
@@ -21,10 +23,7 @@ namespace fs = std::filesystem;
 
 // an empty folder under the system temp folder
 inline fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("cfgail_data_test_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return FreshTempDir("cfgail_data_test_" + name);
 }
 
 inline DatasetInfo MakeInfo(int obs_dim, const std::string& env_name = "FetchPush") {
@@ -66,12 +65,32 @@ inline std::vector<Episode> MakeEpisodes(int obs_dim) {
 inline fs::path Hdf5Path(const fs::path& dir) { return dir / "data" / "main_data.hdf5"; }
 inline fs::path MetadataPath(const fs::path& dir) { return dir / "data" / "metadata.json"; }
 
-// opens the dataset's main_data.hdf5 for writing and hands the file id to `edit`
+// rewrites one key of metadata.json (a null `value` removes it)
+inline void EditMetadata(const fs::path& dir, const std::string& key, const Json& value) {
+  Json metadata = ReadJsonFile(MetadataPath(dir));
+  if (value.is_null()) {
+    metadata.erase(key);
+  } else {
+    metadata[key] = value;
+  }
+  WriteJsonFile(MetadataPath(dir), metadata);
+}
+
+// records main_data.hdf5's present digest in metadata.json, so that the reader gets past the
+// checksum to the content an edit made
+inline void RecordChecksum(const fs::path& dir) {
+  EditMetadata(dir, "main_data_sha256", Sha256HexOfFile(Hdf5Path(dir)));
+}
+
+// opens the dataset's main_data.hdf5 for writing, hands the file id to `edit`, closes the file
+// and records its new checksum
 inline void EditHdf5(const fs::path& dir, const std::function<void(hid_t)>& edit) {
   SilenceHdf5Errors();
-  const H5Id file(H5Fopen(Hdf5Path(dir).c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
+  H5Id file(H5Fopen(Hdf5Path(dir).c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
   ASSERT_GE(file.get(), 0);
   edit(file.get());
+  file.Close(Hdf5Path(dir).string());
+  RecordChecksum(dir);
 }
 
 // replaces the float dataset at `path` (e.g. "episode_0/actions") by `values` of `shape`
@@ -81,20 +100,6 @@ inline void ReplaceDoubles(hid_t file, const std::string& path, const std::vecto
   ASSERT_GE(H5Ldelete(file, path.c_str(), H5P_DEFAULT), 0);
   const H5Id parent(H5Gopen2(file, link.parent_path().c_str(), H5P_DEFAULT), H5Gclose);
   WriteDoubles(parent.get(), link.filename().string(), values, shape, path);
-}
-
-// expects `action` to throw Error whose message holds every one of `parts`
-inline void ExpectError(const std::function<void()>& action,
-                        std::initializer_list<std::string> parts) {
-  try {
-    action();
-    ADD_FAILURE() << "expected cfgail::Error";
-  } catch (const Error& e) {
-    for (const std::string& part : parts) {
-      EXPECT_NE(std::string(e.what()).find(part), std::string::npos)
-          << "message '" << e.what() << "' lacks '" << part << "'";
-    }
-  }
 }
 
 }  // namespace cfgail::data
