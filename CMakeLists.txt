@@ -20,6 +20,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)
 set(CFGAIL_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with Debian's h5py and matplotlib")
 
 include(cmake/cfgail_helpers.cmake)

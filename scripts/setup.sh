@@ -8,7 +8,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libmujoco-dev libqhull-dev          # MuJoCo 2.2.2 (its CMake config needs qhull)
   libtorch-dev libopenblas0-pthread   # LibTorch; without OpenBLAS it runs on the reference BLAS
-  libhdf5-dev                         # Minari-layout datasets
+  libhdf5-dev zlib1g-dev              # Minari-layout datasets; gzipped reward samples
   libcli11-dev nlohmann-json3-dev     # command line, JSON
   libgtest-dev libbenchmark-dev       # tests, benchmarks
   python3 python3-h5py python3-numpy python3-matplotlib  # dataset interop test, figures

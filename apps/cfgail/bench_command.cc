@@ -52,8 +52,10 @@ void AddBenchCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--json", *json, "Print one JSON object");
   cmd->callback([=] {
-    if (options->seconds <= 0 || options->repeats <= 0) {
-      throw Error("--seconds and --repeats must be positive");
+    if (!(options->seconds > 0 && options->seconds <= 3600) || options->repeats <= 0 ||
+        options->repeats > 1000) {
+      throw Error("--seconds must be in (0, 3600] and --repeats in [1, 1000], got " +
+                  std::to_string(options->seconds) + " and " + std::to_string(options->repeats));
     }
     Json out;
     if (*what != "update") out["env"] = bench::BenchEnv(*options);

@@ -40,6 +40,7 @@ void AddDemosCommand(CLI::App& app) {
   cmd->add_option("--episodes", *episodes, "Number of episodes to record (> 0)")
       ->capture_default_str();
   cmd->add_option("--seed", *seed, "Seed; episode i resets with a seed split from it")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--out", *out, "Dataset folder to write (<out>/data/main_data.hdf5)")->required();
   cmd->add_flag("--json", *json, "Print one JSON object (episodes, steps, success_rate) on stdout");

@@ -1,7 +1,10 @@
 // cfgail: goal-conditioned imitation learning with counterfactual data from a structural causal
-// model. Entry point: subcommands, and one error path (message on stderr, exit code 1).
+// model. Entry point: subcommands, and one error path: one line on stderr, exit code 1 for bad
+// input (arguments, files, the OS refusing a path), 2 for an internal fault.
 #include <cstdio>
 #include <exception>
+#include <filesystem>
+#include <new>
 #include <string>
 
 #include "cfgail/core/error.h"
@@ -43,10 +46,23 @@ int main(int argc, char** argv) {
   cfgail::app::AddBenchCommand(app);
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
+  } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // a bad command line is bad input: one line, exit 1
+    std::fprintf(stderr, "cfgail: error: %s (see cfgail --help)\n", e.what());
+    return 1;
   } catch (const cfgail::Error& e) {
     std::fprintf(stderr, "cfgail: error: %s\n", e.what());
+    return 1;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // the OS refused a path (permissions, a file where a folder should be, a full disk)
+    std::fprintf(stderr, "cfgail: error: %s\n", e.what());
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "cfgail: error: out of memory (a size in the config too large?)\n");
     return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cfgail: internal error: %s\n", e.what());

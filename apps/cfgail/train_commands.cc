@@ -61,7 +61,8 @@ void AddTrainCommand(CLI::App& app, const std::string& command_line) {
       ->capture_default_str();
   cmd->add_option("--epochs", args->epochs,
                   "Epochs of 50 cycles (default 50); with --resume, extends a run to this many");
-  cmd->add_option("--seed", args->seed, "The one seed of every RNG (env, exploration, torch)");
+  cmd->add_option("--seed", args->seed, "The one seed of every RNG (env, exploration, torch)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--threads", args->threads, "LibTorch threads (default 1)");
   cmd->add_option("--run", args->run, "Run directory (default runs/<env>-<method>-s<seed>)");
   cmd->add_option("--demos", args->demos,
@@ -77,6 +78,14 @@ void AddTrainCommand(CLI::App& app, const std::string& command_line) {
     std::unique_ptr<train::Trainer> trainer;
     std::filesystem::path run_dir;
     if (!args->resume.empty()) {
+      // a resume continues the run as configured: only its epoch budget may change
+      for (const char* flag : {"--env", "--method", "--seed", "--threads", "--run", "--demos",
+                               "--num-demos", "--config", "--set"}) {
+        if (cmd->count(flag) > 0) {
+          throw Error(std::string("--resume continues ") + args->resume + " as its config.json says; " +
+                      flag + " would change the run (only --epochs, --stop-after and --quiet apply)");
+        }
+      }
       run_dir = args->resume;
       trainer = train::Trainer::Resume(run_dir, cmd->count("--epochs") ? args->epochs : 0);
       const std::string warning = trainer->RecordResume(command_line);
@@ -89,9 +98,9 @@ void AddTrainCommand(CLI::App& app, const std::string& command_line) {
                                         (config.env + "-" + train::MethodName(config.method) + "-s" +
                                          std::to_string(config.seed))
                                   : std::filesystem::path(args->run);
+      trainer = train::Trainer::Create(config, run_dir, command_line);
       // the hyperparameters as a table at start
       std::fprintf(stderr, "run %s\n%s\n", run_dir.c_str(), config.ToJson().dump(2).c_str());
-      trainer = train::Trainer::Create(config, run_dir, command_line);
     }
     trainer->Train(args->stop_after, args->quiet);
     // figures are drawn by experiments/ (plot_curves.py, figures.py), not by the trainer
@@ -111,7 +120,9 @@ void AddEvalCommand(CLI::App& app) {
   auto rewards = std::make_shared<bool>(false);
   cmd->add_option("dir", *dir, "Run directory")->required();
   cmd->add_option("--episodes", *episodes, "Test episodes (> 0)")->capture_default_str();
-  cmd->add_option("--seed", *seed, "Seed of the test episodes")->capture_default_str();
+  cmd->add_option("--seed", *seed, "Seed of the test episodes")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_flag("--json", *json, "Print the result as one JSON object");
   cmd->add_flag("--rewards", *rewards,
                 "Also write DIR/eval_rewards.csv: D(s_t, g, a_t), the goal distance and a_t at "
@@ -163,6 +174,7 @@ void AddRefitCommand(CLI::App& app) {
                   "Their seed (eval's default: the same goals as eval_goal_probe.csv)")
       ->capture_default_str();
   cmd->add_option("--seed", options->seed, "Seed of D's initialisation, sampling and counterfactuals")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->callback([=] {
     const Json r = train::RefitRun(*dir, *out, *options);

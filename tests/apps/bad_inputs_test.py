@@ -98,6 +98,49 @@ ROWS = [
     # cfgail inspect: the wrong task
     dict(name="inspect --env other task", args="inspect {dir}/dataset --env FetchPush",
          setup=["dataset"], stderr=r"recorded on 'FetchReach-v4', expected env 'FetchPush'"),
+    # cfgail train: the config, numbers read strictly
+    dict(name="train fractional epochs", args="train --run {dir}/r --set epochs=1.9",
+         stderr=r"'epochs' must be an integer in \[-2147483648, 2147483647\], got 1.9"),
+    dict(name="train batch size beyond int", args="train --run {dir}/r --set batch_size=99999999999",
+         stderr=r"'batch_size' must be an integer in"),
+    dict(name="train sigma overflow", args="train --run {dir}/r --set scm.cf_sigma=1e999",
+         stderr=r"'scm.cf_sigma' must be a finite number, got \"1e999\""),
+    dict(name="train negative seed", args="train --run {dir}/r --seed -1", stderr=r"--seed"),
+    dict(name="train a thousand threads", args="train --run {dir}/r --threads 1000",
+         stderr=r"'threads' must be an integer in \[1, 256\], got 1000"),
+    dict(name="train zero demos", args="train --run {dir}/r --num-demos 0",
+         stderr=r"'num_demos' must be an integer in \[1, 100000\]"),
+    dict(name="train unknown key", args="train --run {dir}/r --set epochz=3",
+         stderr=r"unknown key 'epochz'"),
+    dict(name="train unknown method", args="train --run {dir}/r --method ppo",
+         stderr=r"'method' must be one of her, goalgail, cf-goalgail"),
+    dict(name="train demos of another task",
+         args="train --env FetchPush --demos {dir}/dataset --run {dir}/new/r", setup=["dataset"],
+         stderr=r"expected env 'FetchPush'"),
+    # cfgail train: run directories it must not take over
+    dict(name="train into a run", args="train --run {dir}/run", setup=["run"],
+         stderr=r"run: already holds a run; continue it with --resume"),
+    dict(name="train into a foreign folder", args="train --run {dir}/out", setup=["foreign_data"],
+         stderr=r"out: not empty and not a cfgail run \(no config.json; holds data\)"),
+    # cfgail train --resume: what it continues, and damaged checkpoints
+    dict(name="resume with --set", args="train --resume {dir}/run --set cycles=3", setup=["run"],
+         stderr=r"--set would change the run \(only --epochs, --stop-after and --quiet apply\)"),
+    dict(name="resume with --seed", args="train --resume {dir}/run --seed 5", setup=["run"],
+         stderr=r"--seed would change the run"),
+    dict(name="resume a folder without a run", args="train --resume {dir}",
+         stderr=r"not a cfgail run \(no config.json\)"),
+    dict(name="resume a flipped byte in ddpg.pt", args="train --resume {dir}/run",
+         setup=["run", "flip_ddpg"], stderr=r"ddpg.pt: damaged \(its SHA-256 differs"),
+    dict(name="resume a bad torch_rng", args="train --resume {dir}/run",
+         setup=["run", "bad_torch_rng"], stderr=r"'torch_rng' must be an even number of"),
+    dict(name="resume a row without success", args="train --resume {dir}/run",
+         setup=["run", "row_without_success"],
+         stderr=r"progress row 1 must be an object of numbers with 'test/success_rate'"),
+    # cfgail eval and bench: arguments
+    dict(name="eval zero episodes", args="eval {dir}/run --episodes 0", setup=["run"],
+         stderr=r"--episodes must be positive, got 0"),
+    dict(name="bench nan seconds", args="bench env --seconds nan",
+         stderr=r"--seconds must be in \(0, 3600\]"),
     dict(name="inspect dims of another task", args="inspect {dir}/dataset --env FetchPush",
          setup=["dataset", "claims_push"],
          stderr=r"metadata.json: FetchPush-v4 has obs 25, goal 3, action 4 dimensions, but the "
@@ -117,7 +160,10 @@ def edit_metadata(d, edit):
 
 
 def edit_hdf5(d, edit):
-    path = os.path.join(d, H5)
+    edit_file(os.path.join(d, H5), edit)
+
+
+def edit_file(path, edit):
     with open(path, "rb") as f:
         data = bytearray(f.read())
     with open(path, "wb") as f:
@@ -138,6 +184,15 @@ def flip_middle(data):
 def damage_superblock(data):
     data[8:40] = bytes(range(200, 232))
     return data
+
+
+def edit_state(d, edit):
+    path = os.path.join(d, "run", "checkpoint", "state.json")
+    with open(path) as f:
+        state = json.load(f)
+    edit(state)
+    with open(path, "w") as f:
+        json.dump(state, f)
 
 
 def claim_push(metadata):
@@ -166,6 +221,12 @@ FIXTURES = {
         d, lambda m: m.update(total_episodes=0, total_steps=0)),
     "json_steps_99": lambda d, t: edit_metadata(d, lambda m: m.update(total_steps=99)),
     "claims_push": lambda d, t: edit_metadata(d, claim_push),
+    # a finished one-epoch FetchReach her run (made beside the template dataset)
+    "run": lambda d, t: shutil.copytree(os.path.join(os.path.dirname(t), "run"),
+                                        os.path.join(d, "run")),
+    "flip_ddpg": lambda d, t: edit_file(os.path.join(d, "run", "checkpoint", "ddpg.pt"), flip_middle),
+    "bad_torch_rng": lambda d, t: edit_state(d, lambda s: s.update(torch_rng="zz")),
+    "row_without_success": lambda d, t: edit_state(d, lambda s: s["rows"][0].pop("test/success_rate")),
 }
 
 # "<what> N/M  ...  elapsed ...  ETA ..." lines of the progress line, not counted as errors
@@ -173,10 +234,11 @@ PROGRESS = re.compile(r"^\S+ \d+/\d+ .* elapsed \S+ +ETA ")
 
 
 def snapshot(folder):
-    """Every entry under `folder`: files with their SHA-256, folders and links as such."""
+    """Every entry under `folder`: files with their SHA-256, folders and links as such; a run's
+    .lock (the lock file, which holds the last holder's PID) aside."""
     entries = {}
     for root, dirs, files in os.walk(folder):
-        for name in dirs + files:
+        for name in dirs + [f for f in files if f != ".lock"]:
             path = os.path.join(root, name)
             rel = os.path.relpath(path, folder)
             if os.path.islink(path) or os.path.isdir(path):
@@ -227,9 +289,14 @@ def check_row(row, binary, template, folder):
 
 
 def make_template(binary, root):
-    """A valid FetchReach dataset of 2 episodes (100 steps) written by cfgail."""
+    """A valid FetchReach dataset of 2 episodes (100 steps) written by cfgail, and beside it a
+    one-epoch FetchReach her run (root/run)."""
     template = os.path.join(root, "template")
     subprocess.run([binary, "demos", "--env", "FetchReach", "--episodes", "2", "--out", template],
+                   check=True, capture_output=True)
+    subprocess.run([binary, "train", "--env", "FetchReach", "--method", "her", "--epochs", "1",
+                    "--set", "cycles=1", "--set", "updates_per_cycle=2", "--set", "batch_size=16",
+                    "--set", "test_episodes=1", "--run", os.path.join(root, "run"), "--quiet"],
                    check=True, capture_output=True)
     return template
 

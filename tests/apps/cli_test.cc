@@ -78,15 +78,16 @@ TEST(CliTest, BadInputIsAClearError) {
   EXPECT_FALSE(fs::exists(ppo));
   ExpectFailure("train --env FetchJump --run " + jump.string(), "FetchJump");
   EXPECT_FALSE(fs::exists(jump));
-  // a start that fails after making the run directory removes what it made, and only that
+  // a start that fails after making the run directory removes what it made
   const fs::path no_demos = Fresh("no_demos");
   ExpectFailure("train --env FetchReach --demos /nonexistent/cfgail_demos --run " +
                     no_demos.string(), "/nonexistent/cfgail_demos");
   EXPECT_FALSE(fs::exists(no_demos));
+  // a folder of the user's is never trained into, so never cleaned up
   fs::create_directories(no_demos);
   std::ofstream(no_demos / "notes.txt") << "kept\n";
-  ExpectFailure("train --env FetchReach --demos /nonexistent/cfgail_demos --run " +
-                    no_demos.string(), "/nonexistent/cfgail_demos");
+  ExpectFailure("train --env FetchReach --run " + no_demos.string(),
+                "not empty and not a cfgail run (no config.json; holds notes.txt)");
   std::vector<fs::path> left;
   for (const fs::directory_entry& e : fs::directory_iterator(no_demos)) left.push_back(e.path());
   EXPECT_EQ(left, std::vector<fs::path>{no_demos / "notes.txt"});

@@ -4,10 +4,12 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <sstream>
 
 #include "cfgail/core/error.h"
 #include "cfgail/core/files.h"
+#include "cfgail/core/gzip.h"
 #include "cfgail/core/json.h"
 #include "cfgail/env/goal_env.h"
 #include "cfgail/train/build_commit.h"
@@ -151,7 +153,21 @@ TEST_P(ResumeTest, StopAndResumeGivesTheSameRun) {
   EXPECT_NE(std::string(BuildCommit()), "");
   if (method != "her") {
     EXPECT_TRUE(fs::exists(straight / "demos" / "data" / "main_data.hdf5"));
-    EXPECT_TRUE(fs::exists(straight / "rewards" / "epoch_3.csv"));
+    // D's samples of every epoch once, the same whether or not the run was resumed
+    const auto samples = [](const fs::path& run) {
+      const fs::path path = run / "rewards" / "samples.csv.gz";
+      return Gunzip(ReadFile(path), path.string());
+    };
+    const std::string text = samples(straight);
+    EXPECT_EQ(text, samples(resumed));
+    std::istringstream lines(text);
+    std::string line;
+    std::getline(lines, line);
+    EXPECT_EQ(line, "epoch,source,d");
+    std::map<int, int> rows_per_epoch;
+    while (std::getline(lines, line)) ++rows_per_epoch[std::stoi(line)];
+    const int per_epoch = (method.rfind("cf-goalgail", 0) == 0 ? 3 : 2) * 16;  // 16 a side
+    EXPECT_EQ(rows_per_epoch, (std::map<int, int>{{1, per_epoch}, {2, per_epoch}, {3, per_epoch}}));
     EXPECT_TRUE(fs::exists(straight / "rewards" / "trajectories_epoch_3.csv"));
   }
 }

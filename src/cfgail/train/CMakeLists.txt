@@ -7,7 +7,7 @@ add_custom_target(cfgail_build_commit
   BYPRODUCTS ${build_commit_cc}
   COMMENT "Recording the source commit")
 cfgail_library(cfgail_train
-  SOURCES config.cc rollout.cc methods.cc agent.cc probes.cc algorithm.cc run_files.cc trainer.cc
+  SOURCES config.cc rollout.cc methods.cc agent.cc probes.cc algorithm.cc checkpoint.cc run_files.cc trainer.cc
           run_analysis.cc
           ${build_commit_cc}
   DEPS cfgail_env cfgail_expert cfgail_data cfgail_rl cfgail_gail cfgail_scm)

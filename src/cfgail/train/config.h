@@ -72,7 +72,7 @@ struct TrainConfig {
   PolicyInput policy_input = PolicyInput::kStateGoalMotivator;
 
   // logging
-  int reward_samples = 512;        // D samples per side written to rewards/epoch_<k>.csv
+  int reward_samples = 512;        // D samples per side and epoch, in rewards/samples.csv.gz
   std::vector<int> trajectory_epochs;  // epochs (1-based) whose per-step D is written (Fig. 6); empty: first, middle, last
 
   nn::NormaliserConfig normaliser;

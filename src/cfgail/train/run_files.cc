@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "cfgail/core/files.h"
+#include "cfgail/core/gzip.h"
 #include "cfgail/env/goal_env.h"
 
 namespace cfgail::train {
@@ -27,13 +28,25 @@ void WriteCsv(const std::filesystem::path& path, const std::vector<std::string>&
   WriteFileAtomic(path, out.str());
 }
 
-void WriteRewardSamples(const std::filesystem::path& path, const RewardSamples& samples) {
+void AppendRewardSamples(const std::filesystem::path& path, int epoch,
+                         const RewardSamples& samples) {
+  // the rows of earlier epochs (a resumed run redoes the epochs after its checkpoint)
+  std::string text = "epoch,source,d\n";
+  if (std::filesystem::exists(path)) {
+    std::istringstream old(Gunzip(ReadFile(path), path.string()));
+    std::string line;
+    std::getline(old, line);  // header
+    while (std::getline(old, line)) {
+      if (std::stoi(line.substr(0, line.find(','))) < epoch) text += line + "\n";
+    }
+  }
+  // this epoch's samples, in the order expert, policy, counterfactual
   std::ostringstream out;
-  out << std::setprecision(6) << "source,d\n";
-  for (float d : samples.expert) out << "expert," << d << "\n";
-  for (float d : samples.policy) out << "policy," << d << "\n";
-  for (float d : samples.counterfactual) out << "counterfactual," << d << "\n";
-  WriteFileAtomic(path, out.str());
+  out << std::setprecision(6);
+  for (float d : samples.expert) out << epoch << ",expert," << d << "\n";
+  for (float d : samples.policy) out << epoch << ",policy," << d << "\n";
+  for (float d : samples.counterfactual) out << epoch << ",counterfactual," << d << "\n";
+  WriteFileAtomic(path, Gzip(text + out.str()));
 }
 
 void WriteTrajectoryRewards(const std::filesystem::path& path,

@@ -18,8 +18,11 @@ namespace cfgail::train {
 void WriteCsv(const std::filesystem::path& path, const std::vector<std::string>& columns,
               const std::vector<Metrics>& rows);
 
-// rewards/epoch_<k>.csv: source (expert | policy | counterfactual), d
-void WriteRewardSamples(const std::filesystem::path& path, const RewardSamples& samples);
+// rewards/samples.csv.gz: epoch, source (expert | policy | counterfactual), d. Adds epoch
+// `epoch`'s samples after the rows of the epochs before it (rows of this or later epochs, left by
+// an interrupted run, are dropped first). Atomic.
+void AppendRewardSamples(const std::filesystem::path& path, int epoch,
+                         const RewardSamples& samples);
 
 // rewards/trajectories_epoch_<k>.csv: kind (expert | success | failure), t, d
 void WriteTrajectoryRewards(const std::filesystem::path& path,

@@ -13,6 +13,7 @@
 #include "cfgail/core/files.h"
 #include "cfgail/core/progress.h"
 #include "cfgail/core/rng.h"
+#include "cfgail/core/run_lock.h"
 #include "cfgail/data/minari_dataset.h"
 #include "cfgail/env/goal_env.h"
 #include "cfgail/expert/policy.h"
@@ -21,6 +22,7 @@
 #include "cfgail/rl/replay_buffer.h"
 #include "cfgail/train/agent.h"
 #include "cfgail/train/algorithm.h"
+#include "cfgail/train/checkpoint.h"
 #include "cfgail/train/build_commit.h"
 #include "cfgail/train/rollout.h"
 #include "cfgail/train/run_files.h"
@@ -45,23 +47,6 @@ void SetMeanStd(Metrics& row, const std::string& prefix, const std::vector<float
   const auto [mean, std] = MeanStd(values);
   row[prefix + "_mean"] = mean;
   row[prefix + "_std"] = std;
-}
-
-// hex text of a tensor's bytes (the torch generator state) and back
-std::string ToHex(const torch::Tensor& bytes) {
-  const torch::Tensor c = bytes.contiguous();
-  const auto* p = c.data_ptr<uint8_t>();
-  std::string out;
-  char buf[3];
-  for (int64_t i = 0; i < c.numel(); ++i) std::snprintf(buf, sizeof(buf), "%02x", p[i]), out += buf;
-  return out;
-}
-
-torch::Tensor FromHex(const std::string& hex) {
-  torch::Tensor t = torch::empty({static_cast<int64_t>(hex.size() / 2)}, torch::kUInt8);
-  auto* p = t.data_ptr<uint8_t>();
-  for (size_t i = 0; i + 1 < hex.size(); i += 2) p[i / 2] = std::stoi(hex.substr(i, 2), nullptr, 16);
-  return t;
 }
 
 }  // namespace
@@ -104,8 +89,10 @@ RunState::RunState(const TrainConfig& c)
 
 struct Trainer::Impl : RunState {
   fs::path run_dir;
+  std::unique_ptr<RunLock> lock;  // held for the trainer's life: one writer per run
 
-  Impl(const TrainConfig& c, fs::path dir) : RunState(c), run_dir(std::move(dir)) {}
+  Impl(const TrainConfig& c, fs::path dir, std::unique_ptr<RunLock> held)
+      : RunState(c), run_dir(std::move(dir)), lock(std::move(held)) {}
 
   fs::path DemosDir() const { return run_dir / "demos"; }
 
@@ -139,55 +126,6 @@ struct Trainer::Impl : RunState {
     }
   }
 
-  // checkpoint/: agent, buffers, RNGs, counters and progress rows, staged then renamed
-  void SaveCheckpoint() {
-    const fs::path target = run_dir / "checkpoint";
-    const fs::path stage = TempSibling(target);
-    fs::create_directories(stage);
-    agent->Save(stage);
-    buffer->Save((stage / "buffer.bin").string());
-    if (expert_buffer) expert_buffer->Save((stage / "expert_buffer.bin").string());
-    Json rows_json = Json::array();
-    for (const Metrics& r : rows) rows_json.push_back(r);
-    const Json state = {
-        {"epoch", epoch}, {"episodes", episodes}, {"env_steps", env_steps}, {"wall_s", wall_s},
-        {"scm_pretrained", scm_pretrained},
-        {"explore_rng", explore_rng.State()}, {"cf_rng", cf_rng.State()},
-        {"norm_rng", norm_rng.State()}, {"log_rng", log_rng.State()},
-        {"torch_rng", ToHex(at::detail::getDefaultCPUGenerator().get_state())},
-        {"rows", rows_json}};
-    WriteJsonFile(stage / "state.json", state);
-    ReplaceWith(stage, target);
-  }
-
-  void LoadCheckpoint() {
-    const fs::path dir = run_dir / "checkpoint";
-    const std::string where = (dir / "state.json").string();
-    const Json state = ReadJsonFile(dir / "state.json");
-    agent->Load(dir);
-    buffer->Load((dir / "buffer.bin").string());
-    if (expert_buffer) expert_buffer->Load((dir / "expert_buffer.bin").string());
-    epoch = JsonGet<int>(state, "epoch", where);
-    episodes = JsonGet<long>(state, "episodes", where);
-    env_steps = JsonGet<long>(state, "env_steps", where);
-    wall_s = JsonGet<double>(state, "wall_s", where);
-    // checkpoints from before this key were all written after the pretraining
-    scm_pretrained = state.value("scm_pretrained", true);
-    explore_rng.SetState(JsonGet<std::string>(state, "explore_rng", where));
-    cf_rng.SetState(JsonGet<std::string>(state, "cf_rng", where));
-    norm_rng.SetState(JsonGet<std::string>(state, "norm_rng", where));
-    log_rng.SetState(JsonGet<std::string>(state, "log_rng", where));
-    at::Generator generator = at::detail::getDefaultCPUGenerator();  // a handle to the global one
-    generator.set_state(FromHex(JsonGet<std::string>(state, "torch_rng", where)));
-    rows.clear();
-    for (const Json& r : JsonGet<Json>(state, "rows", where)) rows.push_back(r.get<Metrics>());
-    if (epoch < 0 || epoch > config.epochs || static_cast<int>(rows.size()) != epoch) {
-      throw Error(where + ": epoch " + std::to_string(epoch) + " does not match " +
-                  std::to_string(rows.size()) + " progress rows and " +
-                  std::to_string(config.epochs) + " configured epochs");
-    }
-  }
-
   bool TrajectoryEpoch(int e) const {
     if (config.trajectory_epochs.empty()) {
       return e == 1 || e == (config.epochs + 1) / 2 || e == config.epochs;
@@ -205,7 +143,7 @@ struct Trainer::Impl : RunState {
     if (!expert_buffer) return;
     const RewardSamples samples =
         agent->SampleRewards(*buffer, *expert_buffer, config.reward_samples, log_rng);
-    WriteRewardSamples(run_dir / "rewards" / ("epoch_" + std::to_string(epoch) + ".csv"), samples);
+    AppendRewardSamples(run_dir / "rewards" / "samples.csv.gz", epoch, samples);
     SetMeanStd(row, "gail/d_expert", samples.expert);
     SetMeanStd(row, "gail/d_policy", samples.policy);
     SetMeanStd(row, "gail/d_cf", samples.counterfactual);
@@ -231,7 +169,7 @@ struct Trainer::Impl : RunState {
   EpochEnd Hooks() {
     return {[this](Metrics& row) { EvaluateEpoch(row); },
             [this] {
-              SaveCheckpoint();
+              SaveCheckpoint(*this, run_dir);
               WriteCsv(run_dir / "progress.csv", ProgressColumns(), rows);
             }};
   }
@@ -242,15 +180,34 @@ Trainer::~Trainer() = default;
 
 std::unique_ptr<Trainer> Trainer::Create(const TrainConfig& config, const fs::path& run_dir,
                                          const std::string& command) {
-  if (fs::exists(run_dir / "config.json")) {
-    throw Error(run_dir.string() + ": already holds a run; continue it with --resume " +
-                run_dir.string() + " or choose another --run");
+  // a run goes only into a new or empty directory (nothing a user owns is touched), checked again
+  // once this process holds the directory's lock
+  auto check_empty = [&run_dir] {
+    if (fs::exists(run_dir / "config.json")) {
+      throw Error(run_dir.string() + ": already holds a run; continue it with --resume " +
+                  run_dir.string() + " or choose another --run");
+    }
+    for (const fs::path& p : Entries(run_dir)) {
+      if (p.filename() != ".lock") {
+        throw Error(run_dir.string() + ": not empty and not a cfgail run (no config.json; holds " +
+                    p.filename().string() + "): choose a new or empty --run directory");
+      }
+    }
+  };
+  check_empty();
+  // the outermost folder this start creates, removed again if it fails
+  fs::path created = run_dir;
+  while (!created.parent_path().empty() && created.parent_path() != created &&
+         !fs::exists(created.parent_path())) {
+    created = created.parent_path();
   }
-  auto impl = std::make_unique<Impl>(config, run_dir);
-  // a start that fails (missing or bad demos, NaN in them) leaves run_dir as it found it
   const bool existed = fs::exists(run_dir);
-  const std::vector<fs::path> before = Entries(run_dir);
+  fs::create_directories(run_dir);
+  std::unique_ptr<Impl> impl;
   try {
+    auto lock = std::make_unique<RunLock>(run_dir);
+    check_empty();
+    impl = std::make_unique<Impl>(config, run_dir, std::move(lock));
     fs::create_directories(run_dir / "rewards");
     if (impl->config.UsesDemos()) {
       impl->PrepareDemos();
@@ -258,18 +215,20 @@ std::unique_ptr<Trainer> Trainer::Create(const TrainConfig& config, const fs::pa
     }
     // the first checkpoint before config.json: a directory with config.json is a run that
     // --resume can open
-    impl->SaveCheckpoint();
+    SaveCheckpoint(*impl, run_dir);
     WriteCsv(run_dir / "progress.csv", ProgressColumns(), {});
     WriteJsonFile(run_dir / "run.json", Json{{"commit", BuildCommit()},
                                              {"command", command},
                                              {"blas_core", nn::BlasCore()}});
     WriteJsonFile(run_dir / "config.json", impl->config.ToJson());
   } catch (...) {
+    // a start that fails (bad demos, a full disk, another process) leaves no run behind: what it
+    // wrote into the directory, which was empty, goes
     std::error_code ignored;
-    for (const fs::path& p : Entries(run_dir)) {
-      if (std::find(before.begin(), before.end(), p) == before.end()) fs::remove_all(p, ignored);
+    if (impl) {
+      for (const fs::path& p : Entries(run_dir)) fs::remove_all(p, ignored);
     }
-    if (!existed) fs::remove(run_dir, ignored);
+    if (!existed) fs::remove_all(created, ignored);
     throw;
   }
   return std::unique_ptr<Trainer>(new Trainer(std::move(impl)));
@@ -279,14 +238,19 @@ std::unique_ptr<Trainer> Trainer::Resume(const fs::path& run_dir, int epochs) {
   if (!fs::exists(run_dir / "config.json")) {
     throw Error(run_dir.string() + ": not a cfgail run (no config.json)");
   }
+  auto lock = std::make_unique<RunLock>(run_dir);
+  // staging left by a killed process of this run (this one holds the lock: no other writes)
+  for (const char* name : {"checkpoint", "progress.csv", "config.json", "run.json"}) {
+    RemoveStaleStaging(run_dir / name, StagingScope::kAll);
+  }
   TrainConfig config = TrainConfig::FromJson(ReadJsonFile(run_dir / "config.json"));
   if (epochs > 0) config.epochs = std::max(config.epochs, epochs);
-  auto impl = std::make_unique<Impl>(config, run_dir);
+  auto impl = std::make_unique<Impl>(config, run_dir, std::move(lock));
   if (config.UsesDemos()) {
     impl->demos = data::ReadDataset(impl->DemosDir(), config.env).episodes;
     impl->LoadExpertBuffer(false);
   }
-  impl->LoadCheckpoint();
+  LoadCheckpoint(*impl, run_dir);
   if (epochs > 0) WriteJsonFile(run_dir / "config.json", impl->config.ToJson());
   return std::unique_ptr<Trainer>(new Trainer(std::move(impl)));
 }
