@@ -12,3 +12,6 @@ add_test(NAME BadInputsTest.OneClearLineAndNothingTouched
          COMMAND ${CFGAIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs_test.py
                  $<TARGET_FILE:cfgail>)
 set_tests_properties(BadInputsTest.OneClearLineAndNothingTouched PROPERTIES LABELS unit TIMEOUT 300)
+add_test(NAME KillResumeTest.KilledRunsContinueExactly
+         COMMAND ${CFGAIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume_test.py $<TARGET_FILE:cfgail>)
+set_tests_properties(KillResumeTest.KilledRunsContinueExactly PROPERTIES LABELS unit TIMEOUT 600)

@@ -49,6 +49,9 @@ void SetMeanStd(Metrics& row, const std::string& prefix, const std::vector<float
   row[prefix + "_std"] = std;
 }
 
+// In a run directory from a start's first write until its config.json: the folder is cfgail's.
+constexpr const char* kStartMarker = ".cfgail-starting";
+
 }  // namespace
 
 const std::vector<std::string>& ProgressColumns() {
@@ -180,13 +183,16 @@ Trainer::~Trainer() = default;
 
 std::unique_ptr<Trainer> Trainer::Create(const TrainConfig& config, const fs::path& run_dir,
                                          const std::string& command) {
-  // a run goes only into a new or empty directory (nothing a user owns is touched), checked again
-  // once this process holds the directory's lock
-  auto check_empty = [&run_dir] {
+  // a run goes only into a new or empty directory (nothing a user owns is touched), or over an
+  // unfinished start of cfgail's own (its marker file and no config.json: killed before its first
+  // checkpoint was complete); checked again once this process holds the directory's lock
+  const fs::path marker = run_dir / kStartMarker;
+  auto check_empty = [&run_dir, &marker] {
     if (fs::exists(run_dir / "config.json")) {
       throw Error(run_dir.string() + ": already holds a run; continue it with --resume " +
                   run_dir.string() + " or choose another --run");
     }
+    if (fs::exists(marker)) return;
     for (const fs::path& p : Entries(run_dir)) {
       if (p.filename() != ".lock") {
         throw Error(run_dir.string() + ": not empty and not a cfgail run (no config.json; holds " +
@@ -204,9 +210,16 @@ std::unique_ptr<Trainer> Trainer::Create(const TrainConfig& config, const fs::pa
   const bool existed = fs::exists(run_dir);
   fs::create_directories(run_dir);
   std::unique_ptr<Impl> impl;
+  bool ours = false;  // this process holds the lock and has marked the folder
   try {
     auto lock = std::make_unique<RunLock>(run_dir);
     check_empty();
+    // an unfinished start's files go; the marker says the folder is this start's until config.json
+    for (const fs::path& p : Entries(run_dir)) {
+      if (p.filename() != ".lock") fs::remove_all(p);
+    }
+    WriteFileAtomic(marker, "a cfgail run being started (no config.json yet)\n");
+    ours = true;
     impl = std::make_unique<Impl>(config, run_dir, std::move(lock));
     fs::create_directories(run_dir / "rewards");
     if (impl->config.UsesDemos()) {
@@ -221,14 +234,15 @@ std::unique_ptr<Trainer> Trainer::Create(const TrainConfig& config, const fs::pa
                                              {"command", command},
                                              {"blas_core", nn::BlasCore()}});
     WriteJsonFile(run_dir / "config.json", impl->config.ToJson());
+    fs::remove(marker);
   } catch (...) {
     // a start that fails (bad demos, a full disk, another process) leaves no run behind: what it
     // wrote into the directory, which was empty, goes
     std::error_code ignored;
-    if (impl) {
+    if (ours) {
       for (const fs::path& p : Entries(run_dir)) fs::remove_all(p, ignored);
     }
-    if (!existed) fs::remove_all(created, ignored);
+    if (!existed && ours) fs::remove_all(created, ignored);
     throw;
   }
   return std::unique_ptr<Trainer>(new Trainer(std::move(impl)));
