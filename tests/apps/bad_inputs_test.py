@@ -117,6 +117,9 @@ ROWS = [
     dict(name="train demos of another task",
          args="train --env FetchPush --demos {dir}/dataset --run {dir}/new/r", setup=["dataset"],
          stderr=r"expected env 'FetchPush'"),
+    dict(name="train on a full disk",
+         args="train --env FetchReach --method her --epochs 1 --set cycles=1 --run {dir}/r",
+         tmpfs=True, stderr=r"No space left on device"),
     # cfgail train: run directories it must not take over
     dict(name="train into a run", args="train --run {dir}/run", setup=["run"],
          stderr=r"run: already holds a run; continue it with --resume"),

@@ -1,4 +1,7 @@
-"""kill -9 of `cfgail train` at random instants (while it records demos, writes its first
+"""One writer per run: a resume of a run that another process trains is refused, naming that
+process's PID, and the run is free again once that process is killed.
+
+kill -9 of `cfgail train` at random instants (while it records demos, writes its first
 checkpoint, trains, or promotes a checkpoint), each followed by a new call: `train --resume` where
 the folder holds a run, else the same `train --run` again (over cfgail's own unfinished start).
 The run must end with the same non-timing progress.csv rows as an uninterrupted run, and with no
@@ -37,6 +40,28 @@ def call(binary, run):
     return [binary, "train", "--run", run] + TINY
 
 
+def check_one_writer(binary, root):
+    """A resume of a run while another process trains it is refused, naming that process."""
+    run = os.path.join(root, "locked")
+    longer = [arg if arg != "4" else "40" for arg in TINY]  # --epochs 40: seconds of training
+    first = subprocess.Popen([binary, "train", "--run", run] + longer, stdout=subprocess.DEVNULL,
+                             stderr=subprocess.DEVNULL)
+    while first.poll() is None and not os.path.exists(os.path.join(run, "config.json")):
+        time.sleep(0.01)
+    second = subprocess.run([binary, "train", "--resume", run], capture_output=True, text=True)
+    holder_alive = first.poll() is None
+    first.kill()
+    first.wait()
+    expected = f"in use by another process (pid {first.pid})"
+    if not holder_alive or second.returncode != 1 or expected not in second.stderr:
+        sys.exit(f"a second writer was not refused (holder alive: {holder_alive}): "
+                 f"exit {second.returncode}, {second.stderr}")
+    # the holder's death frees the run
+    again = subprocess.run([binary, "eval", run, "--episodes", "1"], capture_output=True, text=True)
+    if again.returncode != 0:
+        sys.exit(f"the run stayed locked after its writer died: {again.stderr}")
+
+
 def main():
     if len(sys.argv) != 2:
         sys.exit(__doc__)
@@ -48,6 +73,7 @@ def main():
         subprocess.run([binary, "train", "--run", straight] + TINY, check=True,
                        capture_output=True)
         seconds = time.monotonic() - start
+        check_one_writer(binary, root)
         # runs killed at instants spread over a whole run's length, each continued until it
         # ends, until KILLS kills in all
         kills, runs = 0, 0

@@ -252,6 +252,15 @@ TEST(DatasetErrorsTest, WriteRejectsNanAndLeavesNothing) {
   EXPECT_TRUE(fs::is_empty(parent));
 }
 
+TEST(DatasetErrorsTest, ActionsOutsideTheActionSpaceAreRejected) {
+  const fs::path parent = FreshDir("write_big_action");
+  std::vector<Episode> episodes = MakeEpisodes(25);
+  episodes[1].actions[6] = 1e30;
+  ExpectError([&] { WriteDataset(parent / "demos", MakeInfo(25), episodes); },
+              {"episode_1/actions", "must be in [-1, 1]", "at step 1"});
+  EXPECT_TRUE(fs::is_empty(parent));
+}
+
 TEST(DatasetErrorsTest, WriteRejectsInconsistentShapes) {
   const fs::path parent = FreshDir("write_shape");
   std::vector<Episode> episodes = MakeEpisodes(25);

@@ -74,6 +74,13 @@ void ValidateEpisode(const Episode& episode, const DatasetInfo& info, const std:
     CheckSize(field.values, field.rows, field.cols, where + field.name);
     CheckFinite(field.values, field.cols, where + field.name);
   }
+  // actions in the Fetch action space [-1, 1]^4 (the recorder stores them clipped)
+  for (size_t i = 0; i < episode.actions.size(); ++i) {
+    if (std::abs(episode.actions[i]) > 1.0 + 1e-6) {
+      throw Error(where + "actions: must be in [-1, 1], got " + std::to_string(episode.actions[i]) +
+                  " at step " + std::to_string(i / info.action_dim));
+    }
+  }
 
   // flags
   CheckFlags(episode.terminations, steps, where + "terminations");
