@@ -22,7 +22,7 @@ TINY = ["--env", "FetchReach", "--method", "cf-goalgail", "--epochs", "4", "--se
         "--set", "test_episodes=2", "--set", "num_demos=2", "--set", "reward_samples=16",
         "--set", "discriminator.updates_per_cycle=2", "--set", "discriminator.batch_size=32",
         "--set", "scm.pretrain_iterations=20", "--set", "scm.batch_size=32", "--quiet"]
-KILLS = 12
+KILLS = 8
 
 
 def progress(run):

@@ -193,6 +193,8 @@ std::unique_ptr<Trainer> Trainer::Create(const TrainConfig& config, const fs::pa
                   run_dir.string() + " or choose another --run");
     }
     if (fs::exists(marker)) return;
+    // a start killed while writing its marker leaves only the marker's staging file
+    RemoveStaleStaging(marker, StagingScope::kDeadProcesses);
     for (const fs::path& p : Entries(run_dir)) {
       if (p.filename() != ".lock") {
         throw Error(run_dir.string() + ": not empty and not a cfgail run (no config.json; holds " +
