@@ -172,6 +172,26 @@ TEST_P(ResumeTest, StopAndResumeGivesTheSameRun) {
   }
 }
 
+// A run begun by an older binary (one rewards/epoch_<k>.csv per epoch) and continued by this one
+// keeps its earlier epochs' samples, packed into samples.csv.gz ahead of the new ones.
+TEST(RewardSamplesTest, OlderPerEpochFilesComeFirst) {
+  const fs::path rewards = FreshDir("older_samples") / "rewards";
+  fs::create_directories(rewards);
+  WriteFileAtomic(rewards / "epoch_1.csv", "source,d\nexpert,0.5\npolicy,0.25\n");
+  WriteFileAtomic(rewards / "epoch_2.csv", "source,d\nexpert,0.75\n");
+  RewardSamples third;
+  third.expert = {0.125f};
+  AppendRewardSamples(rewards / "samples.csv.gz", 3, third);
+  const auto text = [&] {
+    return Gunzip(ReadFile(rewards / "samples.csv.gz"), "samples.csv.gz");
+  };
+  EXPECT_EQ(text(), "epoch,source,d\n1,expert,0.5\n1,policy,0.25\n2,expert,0.75\n3,expert,0.125\n");
+  // epoch 3 again (a resume after a kill): its rows replaced, the earlier ones kept
+  third.expert = {0.0625f};
+  AppendRewardSamples(rewards / "samples.csv.gz", 3, third);
+  EXPECT_EQ(text(), "epoch,source,d\n1,expert,0.5\n1,policy,0.25\n2,expert,0.75\n3,expert,0.0625\n");
+}
+
 // A resume on another OpenBLAS core than the run last trained on says so (its floats differ), once:
 // the resume records the new core; runs from before run.json named a core resume silently.
 TEST(ResumeBlasCoreTest, AnotherCoreIsWarnedOfOnce) {

@@ -32,7 +32,17 @@ void AppendRewardSamples(const std::filesystem::path& path, int epoch,
                          const RewardSamples& samples) {
   // the rows of earlier epochs (a resumed run redoes the epochs after its checkpoint)
   std::string text = "epoch,source,d\n";
-  if (std::filesystem::exists(path)) {
+  if (!std::filesystem::exists(path)) {
+    // a run begun by an older binary kept one rewards/epoch_<k>.csv (source,d) per epoch
+    for (int k = 1; k < epoch; ++k) {
+      const std::filesystem::path old = path.parent_path() / ("epoch_" + std::to_string(k) + ".csv");
+      if (!std::filesystem::exists(old)) continue;
+      std::istringstream rows(ReadFile(old));
+      std::string line;
+      std::getline(rows, line);  // header
+      while (std::getline(rows, line)) text += std::to_string(k) + "," + line + "\n";
+    }
+  } else {
     std::istringstream old(Gunzip(ReadFile(path), path.string()));
     std::string line;
     std::getline(old, line);  // header

@@ -20,7 +20,8 @@ void WriteCsv(const std::filesystem::path& path, const std::vector<std::string>&
 
 // rewards/samples.csv.gz: epoch, source (expert | policy | counterfactual), d. Adds epoch
 // `epoch`'s samples after the rows of the epochs before it (rows of this or later epochs, left by
-// an interrupted run, are dropped first). Atomic.
+// an interrupted run, are dropped first). A run begun by an older binary has no samples.csv.gz
+// but rewards/epoch_<k>.csv files: their rows come first. Atomic.
 void AppendRewardSamples(const std::filesystem::path& path, int epoch,
                          const RewardSamples& samples);
 
