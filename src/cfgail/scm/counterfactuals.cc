@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cfgail/nn/tensor_rows.h"
+
 namespace cfgail::scm {
 
 CounterfactualGoals SampleCounterfactualGoals(const std::vector<float>& g_raw, int goal_dim,
@@ -22,9 +24,7 @@ CounterfactualGoals SampleCounterfactualGoals(const std::vector<float>& g_raw, i
                                   static_cast<float>(config.cf_sigma * rng.Normal());
     }
   }
-  std::vector<float> normalised(out.raw.size());
-  goal_norm.Normalise(out.raw.data(), count, normalised.data());
-  out.normalised = torch::from_blob(normalised.data(), {count, goal_dim}, torch::kFloat32).clone();
+  out.normalised = nn::NormalisedRows(goal_norm, out.raw, count);
   out.index = torch::tensor(out.rows, torch::kInt64);
   return out;
 }

@@ -5,21 +5,10 @@
 
 #include "cfgail/core/error.h"
 #include "cfgail/core/json.h"
+#include "cfgail/nn/tensor_rows.h"
 
 namespace cfgail::train {
 namespace {
-
-// [n, d] float tensor copied from a row-major array
-torch::Tensor ToTensor(const float* data, int n, int d) {
-  return torch::from_blob(const_cast<float*>(data), {n, d}, torch::kFloat32).clone();
-}
-
-// normalised copy of n rows of a row-major array
-torch::Tensor Normalised(const nn::Normaliser& norm, const std::vector<float>& raw, int n) {
-  std::vector<float> out(raw.size());
-  norm.Normalise(raw.data(), n, out.data());
-  return ToTensor(out.data(), n, norm.Dim());
-}
 
 // rows of b appended to a (same dims)
 void Append(rl::TransitionBatch& a, const rl::TransitionBatch& b) {
@@ -42,11 +31,11 @@ Rows NormaliseRows(const rl::TransitionBatch& b, const nn::Normaliser& obs_norm,
                const nn::Normaliser& goal_norm, int action_dim) {
   Rows r;
   r.n = b.size;
-  r.s = Normalised(obs_norm, b.obs, b.size);
-  r.s_next = Normalised(obs_norm, b.next_obs, b.size);
-  r.g = Normalised(goal_norm, b.goals, b.size);
-  r.a = ToTensor(b.actions.data(), b.size, action_dim);
-  r.r_env = ToTensor(b.rewards.data(), b.size, 1);
+  r.s = nn::NormalisedRows(obs_norm, b.obs, b.size);
+  r.s_next = nn::NormalisedRows(obs_norm, b.next_obs, b.size);
+  r.g = nn::NormalisedRows(goal_norm, b.goals, b.size);
+  r.a = nn::RowsTensor(b.actions.data(), b.size, action_dim);
+  r.r_env = nn::RowsTensor(b.rewards.data(), b.size, 1);
   r.g_raw = b.goals;
   return r;
 }
@@ -273,9 +262,8 @@ torch::Tensor CfGoalGail::ActorIn(const torch::Tensor& s, const torch::Tensor& g
 
 std::vector<float> CfGoalGail::ActorInOne(const std::vector<float>& s,
                                           const std::vector<float>& g) {
-  const torch::Tensor in =
-      ActorIn(ToTensor(s.data(), 1, dims_.obs), ToTensor(g.data(), 1, dims_.goal)).contiguous();
-  return std::vector<float>(in.data_ptr<float>(), in.data_ptr<float>() + in.numel());
+  return nn::TensorValues(
+      ActorIn(nn::RowsTensor(s.data(), 1, dims_.obs), nn::RowsTensor(g.data(), 1, dims_.goal)));
 }
 
 Metrics CfGoalGail::PretrainScm(rl::ReplayBuffer& expert) {

@@ -3,19 +3,15 @@
 #include <cmath>
 
 #include "cfgail/expert/policy.h"
+#include "cfgail/nn/tensor_rows.h"
 
 namespace cfgail::train {
 namespace {
 
-std::vector<float> ToVector(const torch::Tensor& t) {
-  const torch::Tensor c = t.contiguous().to(torch::kFloat32);
-  return std::vector<float>(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
-}
-
 // [n, d] float tensor of the first n rows of a row-major double array
 torch::Tensor FloatRows(const std::vector<double>& values, int n, int d) {
-  std::vector<float> f(values.begin(), values.begin() + static_cast<long>(n) * d);
-  return torch::from_blob(f.data(), {n, d}, torch::kFloat32).clone();
+  const std::vector<float> f(values.begin(), values.begin() + static_cast<long>(n) * d);
+  return nn::RowsTensor(f.data(), n, d);
 }
 
 // the goal observation of batch row `row` with the goal g' number `i` in place of its own
@@ -40,10 +36,10 @@ RewardSamples ProbeRewards(Learner& learner, rl::ReplayBuffer& policy, rl::Repla
   const double share = learner.Config().future_p;
   const Rows p = learner.Sample(policy, rows, share);
   const Rows e = learner.Sample(expert, rows, share);
-  out.policy = ToVector(d->Prob(gail::JoinTuples(p.Tuples())));
-  out.expert = ToVector(d->Prob(gail::JoinTuples(e.Tuples())));
+  out.policy = nn::TensorValues(d->Prob(gail::JoinTuples(p.Tuples())));
+  out.expert = nn::TensorValues(d->Prob(gail::JoinTuples(e.Tuples())));
   const torch::Tensor cf = learner.CounterfactualRows(p, e, rng);
-  if (cf.defined()) out.counterfactual = ToVector(d->Prob(cf));
+  if (cf.defined()) out.counterfactual = nn::TensorValues(d->Prob(cf));
   return out;
 }
 
@@ -56,7 +52,7 @@ std::vector<float> ProbeEpisodeRewards(Learner& learner, const data::Episode& ep
   torch::Tensor g = FloatRows(episode.desired_goals, steps, episode.goal_dim);
   learner.ObsNorm().Normalise(s.data_ptr<float>(), steps, s.data_ptr<float>());
   learner.GoalNorm().Normalise(g.data_ptr<float>(), steps, g.data_ptr<float>());
-  return ToVector(d->Prob(gail::JoinTuples({s, g, FloatRows(episode.actions, steps, episode.action_dim)})));
+  return nn::TensorValues(d->Prob(gail::JoinTuples({s, g, FloatRows(episode.actions, steps, episode.action_dim)})));
 }
 
 CounterfactualQuality ProbeCounterfactuals(Learner& learner, rl::ReplayBuffer& expert, int rows,
@@ -70,7 +66,7 @@ CounterfactualQuality ProbeCounterfactuals(Learner& learner, rl::ReplayBuffer& e
   const torch::Tensor plain = cf.m_prime.defined()
                                   ? learner.Ddpg().Act(learner.ActorIn(cf.s, cf.goals.normalised))
                                   : cf.a_prime;
-  const std::vector<float> cf_v = ToVector(cf.a_prime), plain_v = ToVector(plain);
+  const std::vector<float> cf_v = nn::TensorValues(cf.a_prime), plain_v = nn::TensorValues(plain);
   // L2 distances to the expert's own action for (s, g') over the compared dims
   auto distance = [&](const std::vector<double>& truth, auto action_at) {
     double d2 = 0.0;
