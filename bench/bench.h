@@ -2,6 +2,9 @@
 // run. Every function returns a JSON object and prints nothing; the CLI prints the table.
 #pragma once
 
+#include <string>
+#include <vector>
+
 #include "cfgail/core/json.h"
 
 namespace cfgail::bench {
@@ -15,11 +18,25 @@ struct BenchOptions {
 // same model and states) and their ratio. JSON: {"tasks": {name: {"env_steps_per_s",
 // "limit_steps_per_s", "ratio"}}}
 Json BenchEnv(const BenchOptions& options);
+// The raw limit alone: steps/s of n_substeps mj_step calls along `task`'s expert episodes.
+double RawStepsPerSecond(const std::string& task, double seconds);
 
-// Updates/s per method at batch 256 on one thread and the time split of one update
-// (sampling, critic, actor, targets, ...); batch-1 actor inference time.
-// JSON: {"methods": {name: {"updates_per_s", "split_ms": {...}}}, "act_one_us": ...,
+// Updates/s of DDPG+HER at batch 256 on one thread and the time split of one update
+// (sampling, critic, actor, targets, ...), beside its matmul limit; BenchCycle of every method in
+// float32 and bf16; batch-1 actor inference time.
+// JSON: {"methods": {name: {"updates_per_s", "split_ms": {...}}}, "cycles": {name: BenchCycle},
+// "act_one_us": ...,
 // "blas_core": the OpenBLAS kernels the products ran on (nn::BlasCore)}
 Json BenchUpdate(const BenchOptions& options);
+
+// One training cycle of `method` on FetchPush (the run's own config, 10 demos, rollouts
+// included), split into the phases the library marks (core/phase_times.h): per phase its ms per
+// cycle, share of the cycle, GFLOP, and limit (the time of its matrix products alone, plus raw
+// physics for rollouts) with limit/time; the epoch/ phases (test episodes, probes, checkpoint)
+// per epoch. `overrides` are --set assignments (e.g. "bf16=true").
+// JSON: {"cycle_ms", "limit_ms", "limit_ratio", "cycles", "phases": {name: {...}},
+// "epoch_phases": {name: {...}}}
+Json BenchCycle(const BenchOptions& options, const std::string& method,
+                const std::vector<std::string>& overrides);
 
 }  // namespace cfgail::bench

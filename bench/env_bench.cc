@@ -67,6 +67,13 @@ Rates MeasureOnce(env::FetchEnv& fetch, expert::Policy& expert, double seconds, 
 
 }  // namespace
 
+double RawStepsPerSecond(const std::string& task, double seconds) {
+  env::FetchEnv fetch(env::FetchTaskByName(task));
+  std::unique_ptr<expert::Policy> expert = expert::MakeExpert(fetch);
+  uint64_t seed = 0;
+  return MeasureOnce(fetch, *expert, seconds, seed).limit_steps_per_s;
+}
+
 Json BenchEnv(const BenchOptions& options) {
   Json tasks = Json::object();
   for (const std::string& name : env::EnvNames()) {

@@ -1,7 +1,7 @@
-// BenchUpdate: updates/s of one training update per method at batch 256 on one thread, with the
-// time split of its phases, beside the update's matrix products alone (its ceiling), and the
-// batch-1 actor inference time. Rows for further methods are added as functions like BenchHer
-// that time their phases with a PhaseTimer.
+// BenchUpdate: updates/s of one DDPG+HER update at batch 256 on one thread (float32 and bf16)
+// with the time split of its parts, beside the update's matrix products alone (its ceiling); one
+// whole training cycle of each method split into its phases, each beside its limit
+// (cycle_bench.cc); and the batch-1 actor inference time.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -11,13 +11,14 @@
 #include <vector>
 
 #include "bench/bench.h"
+#include "bench/cycle_products.h"
+#include "bench/matmul_limits.h"
 #include "cfgail/core/rng.h"
 #include "cfgail/nn/blas.h"
 #include "cfgail/nn/mlp.h"
 #include "cfgail/nn/normaliser.h"
 #include "cfgail/rl/ddpg.h"
 #include "cfgail/rl/replay_buffer.h"
-#include "cfgail/train/agent.h"
 #include "cfgail/train/config.h"
 
 namespace cfgail::bench {
@@ -147,113 +148,20 @@ Json BenchHer(const BenchOptions& options, RandomData& data, rl::Ddpg& agent) {
               {"targets_every", kUpdatesPerTargets}};
 }
 
-// One full training cycle of a method through train::Agent (SCM finetuning, D updates with
-// counterfactuals, 40 DDPG updates, targets), on random FetchPush-shaped data with 10 expert
-// episodes, with the time of each of Algorithm 1's update steps. updates_per_s counts DDPG
-// updates, so the rows compare whole methods.
-Json BenchMethodCycle(const BenchOptions& options, const std::string& method, RandomData& data,
-                      rl::ReplayBuffer& expert) {
-  train::TrainConfig config;
-  config.method = train::ParseMethod(method);
-  train::Agent agent(config, {kObs, kGoal, kAction}, FetchReward);
-  rl::ReplayBuffer* demos = config.UsesDemos() ? &expert : nullptr;
-  Rng rng(3);
-  const char* const steps[] = {"scm", "discriminator", "policy"};
-  std::vector<double> cycle_ms;
-  std::map<std::string, std::vector<double>> step_ms;
-  const double round_seconds = options.seconds / std::max(1, options.repeats);
-  for (int r = 0; r < options.repeats; ++r) {
-    int cycles = 0;
-    double step_s[3] = {0.0, 0.0, 0.0};
-    const auto start = Clock::now();
-    // Algorithm 1's update steps of one cycle, each timed
-    auto timed = [&](int step, auto&& run) {
-      const auto t0 = Clock::now();
-      run();
-      step_s[step] += std::chrono::duration<double>(Clock::now() - t0).count();
-    };
-    while (cycles == 0 || std::chrono::duration<double>(Clock::now() - start).count() < round_seconds) {
-      timed(0, [&] { agent.FinetuneScm(data.buffer, demos); });
-      timed(1, [&] { agent.UpdateDiscriminator(data.buffer, demos, rng); });
-      timed(2, [&] { agent.UpdatePolicy(data.buffer, demos); });
-      ++cycles;
-    }
-    cycle_ms.push_back(1e3 * std::chrono::duration<double>(Clock::now() - start).count() / cycles);
-    for (int k = 0; k < 3; ++k) step_ms[steps[k]].push_back(1e3 * step_s[k] / cycles);
-  }
-  const double ms = Median(cycle_ms);
-  Json split = {{"cycle", ms}};
-  for (const char* step : steps) split[step] = Median(step_ms[step]);
-  return Json{{"updates_per_s", 1e3 * config.updates_per_cycle / ms},
-              {"split_ms", split},
-              {"ddpg_updates_per_cycle", config.updates_per_cycle},
-              {"d_updates_per_cycle", method == "her" ? 0 : config.discriminator.updates_per_cycle},
-              {"scm_updates_per_cycle", method == "cf-goalgail" ? config.scm.updates_per_cycle : 0}};
-}
-
-// The matrix products of one DDPG update alone (FetchPush shapes, batch 256, the hidden widths
-// of `hidden`): the ceiling of an update that also does elementwise work, casts and Adam. Each
-// product is [m, k] x [k, n]; the hidden layers' products run in bfloat16 when `bf16` (as under
-// ddpg.bf16_matmul), the output layers' in float32.
-struct Matmul {
-  int64_t m, k, n;
-  bool bf16;
-};
-
-std::vector<Matmul> UpdateMatmuls(const std::vector<int>& hidden, bool bf16) {
-  const int64_t b = kBatch;
-  std::vector<Matmul> products;
-  // a network's layer widths in, hidden..., out: layer i maps w[i] to w[i + 1]; all but the last
-  // (output) layer run in bfloat16 under `bf16`
-  auto widths = [&](int64_t in, int64_t out) {
-    std::vector<int64_t> w{in};
-    w.insert(w.end(), hidden.begin(), hidden.end());
-    w.push_back(out);
-    return w;
-  };
-  const auto actor = widths(kObs + kGoal, kAction), critic = widths(kObs + kGoal + kAction, 1);
-  const int last = static_cast<int>(hidden.size());  // the output layer's index
-  auto forward = [&](const std::vector<int64_t>& w) {
-    for (int i = 0; i <= last; ++i) products.push_back({b, w[i], w[i + 1], bf16 && i < last});
-  };
-  // gradients of the layers' inputs, from the output back (to the network's input if asked)
-  auto input_grads = [&](const std::vector<int64_t>& w, bool to_network_input) {
-    for (int i = last; i >= (to_network_input ? 0 : 1); --i) {
-      products.push_back({b, w[i + 1], w[i], bf16 && i < last});
-    }
-  };
-  // gradients of the weights, dW = dY^T X, from the output back
-  auto weight_grads = [&](const std::vector<int64_t>& w) {
-    for (int i = last; i >= 0; --i) products.push_back({w[i + 1], b, w[i], bf16 && i < last});
-  };
-  // actor step: pi(s), Q(s, pi(s)), dQ/da back through the critic, the actor's backward
-  forward(actor), forward(critic), input_grads(critic, true);
-  input_grads(actor, false), weight_grads(actor);
-  // critic step: pi'(s'), Q'(s', pi'(s')), Q(s, a), the critic's backward
-  forward(actor), forward(critic), forward(critic);
-  input_grads(critic, false), weight_grads(critic);
-  return products;
-}
-
 // the 'matmul limit' rows: updates/s if an update were its matrix products only
 Json BenchMatmulLimit(const BenchOptions& options, const rl::DdpgConfig& config) {
-  const auto products = UpdateMatmuls(config.hidden, config.bf16_matmul);
-  std::vector<std::pair<torch::Tensor, torch::Tensor>> operands;
-  double flop = 0.0;
-  for (const auto& p : products) {
-    const auto dtype = p.bf16 ? torch::kBFloat16 : torch::kFloat32;
-    operands.emplace_back(torch::randn({p.m, p.k}).to(dtype), torch::randn({p.k, p.n}).to(dtype));
-    flop += 2.0 * p.m * p.k * p.n;
-  }
-  auto update = [&] {
-    for (const auto& [a, b] : operands) torch::mm(a, b);
-  };
-  const int calls = std::max(1, static_cast<int>(options.seconds / options.repeats / 0.01));
-  const double ms = 1e-3 * MedianCallUs(update, options.repeats, calls);
+  const NetShape actor = MakeNetShape(kObs + kGoal, config.hidden, kAction, config.bf16_matmul);
+  const NetShape critic =
+      MakeNetShape(kObs + kGoal + kAction, config.hidden, 1, config.bf16_matmul);
+  std::vector<Product> products = DdpgActorStep(actor, critic, kBatch);
+  const std::vector<Product> critic_step = DdpgCriticStep(actor, critic, kBatch);
+  products.insert(products.end(), critic_step.begin(), critic_step.end());
+  ProductTimer timer(options.repeats, options.seconds / std::max(1, options.repeats) / 20);
+  const double ms = 1e3 * timer.Seconds(products);
   return Json{{"updates_per_s", 1e3 / ms},
               {"split_ms", {{"matmuls", ms}}},
-              {"gflop_per_update", 1e-9 * flop},
-              {"gflop_per_s", 1e-6 * flop / ms}};
+              {"gflop_per_update", Gflop(products)},
+              {"gflop_per_s", Gflop(products) / (1e-3 * ms)}};
 }
 
 }  // namespace
@@ -274,10 +182,11 @@ Json BenchUpdate(const BenchOptions& options) {
   // the same updates' matrix products alone, the ceiling of the two rows above
   methods["her matmul limit"] = BenchMatmulLimit(options, rl::DdpgConfig{});
   methods["her bf16 matmul limit"] = BenchMatmulLimit(options, bf16);
-  // whole cycles of each method, relative to the same cycle of her
-  RandomData expert(10);
+  // whole cycles of each method split into their phases, in float32 and with bf16=true
+  Json cycles = Json::object();
   for (const std::string method : {"her", "goalgail", "cf-goalgail"}) {
-    methods[method + " cycle"] = BenchMethodCycle(options, method, data, expert.buffer);
+    cycles[method] = BenchCycle(options, method, {});
+    cycles[method + " bf16"] = BenchCycle(options, method, {"bf16=true"});
   }
   // batch-1 actor inference: the cached-weight ActOne and LibTorch's own forward
   std::vector<float> in(kObs + kGoal, 0.1f), out(kAction);
@@ -287,6 +196,7 @@ Json BenchUpdate(const BenchOptions& options) {
   torch::InferenceMode inference;
   const double act_torch_us = MedianCallUs([&] { agent.Act(input); }, options.repeats, 2000);
   return Json{{"methods", methods},
+              {"cycles", cycles},
               {"act_one_us", act_one_us},
               {"act_torch_us", act_torch_us},
               {"blas_core", nn::BlasCore()}};

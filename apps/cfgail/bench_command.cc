@@ -1,6 +1,10 @@
 // `cfgail bench [env|update|all]`: throughput tables, each row beside its limit.
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "bench/bench.h"
 #include "cfgail/core/error.h"
@@ -17,6 +21,13 @@ void PrintEnvTable(const Json& j) {
   }
 }
 
+// "12.3 ms"
+std::string FormatMs(double ms) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.1f ms", ms);
+  return text;
+}
+
 void PrintUpdateTable(const Json& j) {
   std::printf("OpenBLAS core: %s\n", j.at("blas_core").get<std::string>().c_str());
   std::printf("%-22s %12s   %s\n", "method", "updates/s", "time split (ms per update)");
@@ -29,6 +40,38 @@ void PrintUpdateTable(const Json& j) {
     }
     std::printf("%-22s %12.1f   %s\n", method.c_str(), row.at("updates_per_s").get<double>(),
                 split.c_str());
+  }
+  // each method's cycle by phase, largest first, beside its limit
+  for (const auto& [method, cycle] : j.at("cycles").items()) {
+    std::printf("\n%s: cycle %.1f ms, limit %.1f ms (limit/time %.2f), epoch of 50 cycles %.1f s\n",
+                method.c_str(), cycle.at("cycle_ms").get<double>(),
+                cycle.at("limit_ms").get<double>(), cycle.at("limit_ratio").get<double>(),
+                cycle.at("epoch_s_at_50_cycles").get<double>());
+    std::printf("  %-22s %10s %7s %8s %10s %11s\n", "phase", "ms/cycle", "share", "GFLOP",
+                "limit ms", "limit/time");
+    std::vector<std::pair<double, std::string>> order;
+    for (const auto& [phase, row] : cycle.at("phases").items()) {
+      order.emplace_back(-row.at("ms").get<double>(), phase);
+    }
+    std::sort(order.begin(), order.end());
+    for (const auto& [negative_ms, phase] : order) {
+      const Json& row = cycle.at("phases").at(phase);
+      if (row.contains("limit_ms")) {
+        std::printf("  %-22s %10.2f %6.1f%% %8.3f %10.2f %11.2f\n", phase.c_str(), -negative_ms,
+                    100 * row.at("share").get<double>(), row.at("gflop").get<double>(),
+                    row.at("limit_ms").get<double>(), row.at("limit_ratio").get<double>());
+      } else {
+        std::printf("  %-22s %10.2f %6.1f%% %8s %10s %11s\n", phase.c_str(), -negative_ms,
+                    100 * row.at("share").get<double>(), "-", "-", "-");
+      }
+    }
+    for (const auto& [phase, row] : cycle.at("epoch_phases").items()) {
+      std::printf("  %-22s %10.2f ms per epoch (%.1f%% of an epoch)%s\n", phase.c_str(),
+                  row.at("ms").get<double>(), 100 * row.at("share_of_epoch").get<double>(),
+                  row.contains("limit_ms")
+                      ? (", limit " + FormatMs(row.at("limit_ms").get<double>())).c_str()
+                      : "");
+    }
   }
   for (const char* key : {"act_one_us", "act_torch_us"}) {
     if (j.contains(key)) std::printf("%-22s %12.2f us\n", key, j.at(key).get<double>());

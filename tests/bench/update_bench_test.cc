@@ -1,17 +1,19 @@
-// Runs the update benchmark (her phases, every method's cycle) with a tiny budget and checks its JSON shape.
+// Runs the update benchmark (DDPG+HER's parts, every method's cycle by phase) with a tiny budget
+// and checks its JSON: rates, the phases each method's cycle must have, and the FLOP counts.
 #include <gtest/gtest.h>
 
 #include <cstdio>
 
 #include "bench/bench.h"
+#include "bench/cycle_products.h"
 
 namespace cfgail::bench {
 namespace {
 
-TEST(UpdateBenchTest, HerRowHasRatesAndSplit) {
+TEST(UpdateBenchTest, RatesSplitsAndCyclePhases) {
   BenchOptions options;
   options.seconds = 0.3;
-  options.repeats = 3;
+  options.repeats = 2;
   const Json result = BenchUpdate(options);
   std::printf("%s\n", result.dump(2).c_str());
   const Json& her = result.at("methods").at("her");
@@ -19,17 +21,70 @@ TEST(UpdateBenchTest, HerRowHasRatesAndSplit) {
   for (const char* phase : {"sampling", "batch_tensors", "actor", "critic", "targets"}) {
     EXPECT_GT(her.at("split_ms").at(phase).get<double>(), 0.0) << phase;
   }
-  for (const char* row : {"her bf16", "her matmul limit", "her bf16 matmul limit", "her cycle",
-                          "goalgail cycle", "cf-goalgail cycle"}) {
+  for (const char* row : {"her bf16", "her matmul limit", "her bf16 matmul limit"}) {
     EXPECT_GT(result.at("methods").at(row).at("updates_per_s").get<double>(), 0.0) << row;
   }
   // 5 forwards, 3 input-gradient and 2 weight-gradient passes of the 3 x 256 networks, batch 256:
   // 256 x 1,378,816 multiply-adds
   const double gflop = result.at("methods").at("her matmul limit").at("gflop_per_update");
   EXPECT_NEAR(gflop, 0.7059, 1e-4);
+
+  // every method's cycle has its phases, each with a time, and the matmul phases a limit
+  const std::map<std::string, std::vector<const char*>> expected = {
+      {"her", {"rollouts", "ddpg/actor", "ddpg/critic", "policy/sampling"}},
+      {"goalgail", {"rollouts", "ddpg/actor", "policy/reward", "d/loss", "d/grad_penalty",
+                    "d/backward", "d/adam", "d/sampling"}},
+      {"cf-goalgail", {"rollouts", "ddpg/actor", "policy/actor_inputs", "policy/reward",
+                       "d/backward", "scm/update", "cf/motivators", "cf/actions"}}};
+  for (const auto& [method, phases] : expected) {
+    for (const std::string variant : {method, method + " bf16"}) {
+      const Json& cycle = result.at("cycles").at(variant);
+      EXPECT_GT(cycle.at("cycle_ms").get<double>(), 0.0) << variant;
+      EXPECT_GT(cycle.at("limit_ratio").get<double>(), 0.0) << variant;
+      EXPECT_LT(cycle.at("limit_ratio").get<double>(), 1.5) << variant;
+      for (const char* phase : phases) {
+        const Json& row = cycle.at("phases").at(phase);
+        EXPECT_GT(row.at("ms").get<double>(), 0.0) << variant << " " << phase;
+        if (row.contains("limit_ms")) EXPECT_GT(row.at("limit_ms").get<double>(), 0.0);
+      }
+      EXPECT_TRUE(cycle.at("epoch_phases").contains("epoch/test_episodes")) << variant;
+    }
+  }
   EXPECT_GT(result.at("act_one_us").get<double>(), 0.0);
   EXPECT_GT(result.at("act_torch_us").get<double>(), 0.0);
   EXPECT_FALSE(result.at("blas_core").get<std::string>().empty());
+}
+
+// The counts behind the limits, by hand for the default FetchPush configs.
+TEST(CycleProductsTest, FlopsOfTheDefaultCycles) {
+  const train::AgentDims dims{25, 3, 4};
+  train::TrainConfig her;
+  her.method = train::Method::kHer;
+  auto phases = CycleProducts(her, dims);
+  // 40 updates of 0.7059 GFLOP, split between the actor and the critic step
+  EXPECT_NEAR(Gflop(phases.at("ddpg/actor")) + Gflop(phases.at("ddpg/critic")), 40 * 0.70595,
+              1e-3);
+  EXPECT_FALSE(phases.count("d/loss"));
+
+  train::TrainConfig gail = her;
+  gail.method = train::Method::kGoalGail;
+  phases = CycleProducts(gail, dims);
+  // D (32 -> 3 x 256 -> 1) forward per row: 2 x (32*256 + 2*256*256 + 256) multiply-adds
+  const double d_forward_row = 2.0 * (32 * 256 + 2 * 256 * 256 + 256) * 1e-9;
+  EXPECT_NEAR(Gflop(phases.at("policy/reward")), 40 * 256 * d_forward_row, 1e-6);
+  EXPECT_NEAR(Gflop(phases.at("d/loss")), 20 * 512 * d_forward_row, 1e-6);
+  // the penalty's forward and input gradient (to the input) on 256 interpolates
+  EXPECT_NEAR(Gflop(phases.at("d/grad_penalty")), 20 * 256 * 2 * d_forward_row, 1e-6);
+
+  train::TrainConfig cf = her;
+  cf.method = train::Method::kCfGoalGail;
+  phases = CycleProducts(cf, dims);
+  // the policy side holds 256 policy and 256 counterfactual rows, so 512 interpolates
+  EXPECT_NEAR(Gflop(phases.at("d/loss")), 20 * 768 * d_forward_row, 1e-6);
+  EXPECT_NEAR(Gflop(phases.at("d/grad_penalty")), 20 * 512 * 2 * d_forward_row, 1e-6);
+  // e_m (36 -> 2 x 256 -> 32) on s and s' of each of 40 batches
+  const double m_enc_row = 2.0 * (36 * 256 + 256 * 256 + 256 * 32) * 1e-9;
+  EXPECT_NEAR(Gflop(phases.at("policy/actor_inputs")), 40 * 512 * m_enc_row, 1e-6);
 }
 
 }  // namespace

@@ -158,6 +158,23 @@ TEST_F(DiscriminatorTest, GradientPenaltyEntersTheUpdate) {
   EXPECT_FALSE(torch::allclose(plain.Prob(probe), penalised.Prob(probe)));
 }
 
+// discriminator.bf16_matmul: bfloat16 hidden products, close to float32, the penalty included
+TEST_F(DiscriminatorTest, Bf16IsCloseToFloat32) {
+  DiscriminatorConfig f32 = SmallConfig(), bf16 = SmallConfig();
+  f32.grad_penalty = bf16.grad_penalty = 10.0;
+  bf16.bf16_matmul = true;
+  const torch::Tensor expert = Expert(32), policy = Policy(32), probe = Expert(16);
+  torch::manual_seed(2);
+  Discriminator a(kDim, f32);
+  torch::manual_seed(2);
+  Discriminator b(kDim, bf16);
+  EXPECT_FALSE(torch::equal(a.Prob(probe), b.Prob(probe)));
+  EXPECT_TRUE(torch::allclose(a.Prob(probe), b.Prob(probe), 0.02, 0.02));
+  const DiscriminatorMetrics ma = a.Update(expert, policy), mb = b.Update(expert, policy);
+  EXPECT_NEAR(ma.loss, mb.loss, 0.02);
+  EXPECT_NEAR(ma.grad_penalty, mb.grad_penalty, 0.05 * ma.grad_penalty + 0.01);
+}
+
 TEST_F(DiscriminatorTest, SaveLoadRoundTrip) {
   const fs::path path = TempPath("d.pt");
   Discriminator d(kDim, SmallConfig());

@@ -59,6 +59,30 @@ TEST_F(MlpTest, Bf16ForwardIsCloseToFloat32AndFollowsWeightChanges) {
   }
 }
 
+// the gradient-penalty forward: same values, same input gradient, and the same weight gradients
+// of a function of that input gradient as torch's ReLU gives, bit for bit in float32
+TEST_F(MlpTest, ForwardForInputGradientMatchesTheForwardToSecondOrder) {
+  auto net = MakeMlp(6, {16, 16}, 1);
+  const torch::Tensor x = torch::randn({32, 6});
+  auto penalty_grads = [&](bool masked) {
+    for (auto& p : net->parameters()) p.mutable_grad() = torch::Tensor();
+    const torch::Tensor x_hat = x.clone().requires_grad_(true);
+    const torch::Tensor out = masked ? ForwardForInputGradient(net, x_hat, false) : net->forward(x_hat);
+    const torch::Tensor grad =
+        torch::autograd::grad({out.sum()}, {x_hat}, {}, /*retain_graph=*/true,
+                              /*create_graph=*/true)[0];
+    ((grad.norm(2, 1) - 1.0).pow(2).mean() + out.mean()).backward();
+    std::vector<torch::Tensor> result{out.detach(), grad.detach()};
+    for (auto& p : net->parameters()) result.push_back(p.grad().clone());
+    return result;
+  };
+  const auto plain = penalty_grads(false), masked = penalty_grads(true);
+  ASSERT_EQ(plain.size(), masked.size());
+  for (size_t i = 0; i < plain.size(); ++i) EXPECT_TRUE(plain[i].equal(masked[i])) << i;
+  // under bf16 the values follow ForwardBf16's
+  EXPECT_TRUE(ForwardForInputGradient(net, x, true).equal(ForwardBf16(net, x)));
+}
+
 TEST_F(MlpTest, FastMlpMatchesTorch) {
   // odd widths exercise the padded tails; tanh after the last layer like an actor
   auto net = MakeMlp(13, {37, 64}, 5);

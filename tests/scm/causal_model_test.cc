@@ -221,6 +221,45 @@ TEST_F(CausalModelTest, InferenceNoiseIsTheCountWeightedMeanOfEu) {
       torch::allclose(model.Motivator(second.s, second.g), model.EncodeM(second.s, second.g, mu)));
 }
 
+// the update that tracks mu_u* from its own e_u computes what Update then UpdateInferenceNoise do
+TEST_F(CausalModelTest, UpdateAndTrackNoiseEqualsUpdateThenInferenceNoise) {
+  SyntheticScm truth;
+  const Samples d = Draw(truth, 64);
+  torch::manual_seed(4);
+  CausalModel separate(kS, kG, kA, SmallConfig());
+  torch::manual_seed(4);
+  CausalModel tracked(kS, kG, kA, SmallConfig());
+  for (int step = 0; step < 3; ++step) {
+    torch::manual_seed(10 + step);
+    const ScmMetrics a = separate.Update(d.s, d.g, d.a);
+    separate.UpdateInferenceNoise(d.s, d.g, d.a);
+    torch::manual_seed(10 + step);
+    const ScmMetrics b = tracked.UpdateAndTrackNoise(d.s, d.g, d.a);
+    EXPECT_EQ(a.u_recon, b.u_recon);
+    EXPECT_EQ(a.m_kl, b.m_kl);
+  }
+  EXPECT_TRUE(torch::equal(tracked.InferenceNoise(), separate.InferenceNoise()));
+  EXPECT_FALSE(torch::equal(tracked.InferenceNoise(), torch::zeros({kU})));
+  EXPECT_TRUE(torch::equal(tracked.Motivator(d.s, d.g), separate.Motivator(d.s, d.g)));
+}
+
+// scm.bf16_matmul runs both VAEs' hidden products in bfloat16: close to float32, not equal
+TEST_F(CausalModelTest, Bf16IsCloseToFloat32) {
+  SyntheticScm truth;
+  const Samples d = Draw(truth, 64);
+  ScmConfig bf16 = SmallConfig();
+  bf16.bf16_matmul = true;
+  torch::manual_seed(5);
+  CausalModel f32_model(kS, kG, kA, SmallConfig());
+  torch::manual_seed(5);
+  CausalModel bf16_model(kS, kG, kA, bf16);
+  const torch::Tensor a = f32_model.EncodeU(d.s, d.g, d.a), b = bf16_model.EncodeU(d.s, d.g, d.a);
+  EXPECT_FALSE(torch::equal(a, b));
+  EXPECT_TRUE(torch::allclose(a, b, 0.05, 0.05));
+  const ScmMetrics m = bf16_model.Update(d.s, d.g, d.a);
+  EXPECT_TRUE(std::isfinite(m.u_recon) && std::isfinite(m.m_recon));
+}
+
 TEST_F(CausalModelTest, SaveLoadRoundTrip) {
   const fs::path dir = fs::temp_directory_path() / ("cfgail_scm_test_" + std::to_string(getpid()));
   const std::string path = (dir / "scm.pt").string();

@@ -77,6 +77,19 @@ TEST(TrainConfigTest, OverridesWalkNestedKeys) {
   EXPECT_THROW(ApplyOverride(j, "a..b=1"), Error);
 }
 
+TEST(TrainConfigTest, Bf16SetsEveryNetworksProducts) {
+  Json j = TrainConfig().ToJson();
+  ApplyOverride(j, "bf16=true");
+  const TrainConfig c = TrainConfig::FromJson(j);
+  EXPECT_TRUE(c.ddpg.bf16_matmul);
+  EXPECT_TRUE(c.discriminator.bf16_matmul);
+  EXPECT_TRUE(c.scm.bf16_matmul);
+  EXPECT_FALSE(j.contains("bf16"));  // a shorthand, not a key of its own
+  EXPECT_FALSE(TrainConfig().discriminator.bf16_matmul || TrainConfig().scm.bf16_matmul);
+  Json k = TrainConfig().ToJson();
+  EXPECT_THROW((ApplyOverride(k, "bf16=maybe"), TrainConfig::FromJson(k)), Error);
+}
+
 // numbers are read strictly: no truncation, wrap-around or overflow, and enums by name only
 TEST(TrainConfigTest, NumbersAndNamesAreReadStrictly) {
   ExpectErrorMentions([] { TrainConfig::FromJson({{"epochs", 1.9}}); },

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "cfgail/core/error.h"
+#include "cfgail/core/phase_times.h"
 #include "cfgail/nn/archive.h"
 #include "cfgail/nn/mlp.h"
 
@@ -48,12 +49,14 @@ DiscriminatorConfig DiscriminatorConfig::FromJson(const Json& j) {
 struct Discriminator::Impl {
   int in_dim;
   std::vector<int> hidden;
+  bool bf16;  // hidden-layer products in bfloat16
   torch::nn::Sequential net;
   torch::optim::Adam optimiser;
 
   Impl(int in, const DiscriminatorConfig& config)
       : in_dim(in),
         hidden(config.hidden),
+        bf16(config.bf16_matmul),
         net(nn::MakeMlp(in, config.hidden, 1, nn::Activation::kRelu)),
         optimiser(net->parameters(), torch::optim::AdamOptions(config.lr)) {}
 
@@ -61,7 +64,7 @@ struct Discriminator::Impl {
   torch::Tensor Forward(const torch::Tensor& x) {
     TORCH_CHECK(x.dim() == 2 && x.size(1) == in_dim, "Discriminator: expected input [B, ", in_dim,
                 "], got ", x.sizes());
-    return net->forward(x);
+    return bf16 ? nn::ForwardBf16(net, x) : net->forward(x);
   }
 
   // the architecture a checkpoint must match
@@ -95,22 +98,33 @@ torch::Tensor Discriminator::Reward(const torch::Tensor& x, RewardTransform tran
 DiscriminatorMetrics Discriminator::Update(const torch::Tensor& expert_in,
                                            const torch::Tensor& policy_in) {
   // eq. 7 (eq. 8 when policy_in carries counterfactual rows), plus lambda * penalty
+  ScopedPhase loss_phase("d/loss");
   const torch::Tensor expert_logits = impl_->Forward(expert_in);
   const torch::Tensor policy_logits = impl_->Forward(policy_in);
   const torch::Tensor gail_loss = GailLoss(expert_logits, policy_logits);
   torch::Tensor loss = gail_loss;
   DiscriminatorMetrics metrics;
   if (config_.grad_penalty > 0.0) {
+    ScopedPhase phase("d/grad_penalty");
     const torch::Tensor penalty = GradientPenalty(
-        [this](const torch::Tensor& x) { return impl_->Forward(x); }, expert_in, policy_in);
+        [this](const torch::Tensor& x) {
+          return nn::ForwardForInputGradient(impl_->net, x, impl_->bf16);
+        },
+        expert_in, policy_in);
     loss = loss + config_.grad_penalty * penalty;
     metrics.grad_penalty = penalty.item<double>();
   }
 
   // one Adam step
-  impl_->optimiser.zero_grad();
-  loss.backward();
-  impl_->optimiser.step();
+  {
+    ScopedPhase phase("d/backward");
+    impl_->optimiser.zero_grad();
+    loss.backward();
+  }
+  {
+    ScopedPhase phase("d/adam");
+    impl_->optimiser.step();
+  }
 
   // statistics of the batch as seen before the step; loss is the GAIL term alone
   torch::NoGradGuard no_grad;

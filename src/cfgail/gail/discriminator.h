@@ -27,13 +27,16 @@ struct DiscriminatorConfig {
   // (MismatchedGoalRows): the expert's action under a goal it was not heading to is not expert
   // behaviour for that goal. 0: GoalGAIL and the paper. Beyond the paper.
   double mismatch_p = 0.0;
+  // D's hidden-layer products in bfloat16 (nn::ForwardBf16; float32 weights, Adam and output
+  // layer), as ddpg.bf16_matmul for DDPG; `--set bf16=true` sets all three
+  bool bf16_matmul = false;
 
   template <typename Self, typename Visit>
   static void Fields(Self& c, Visit&& visit) {
     visit("hidden", c.hidden), visit("lr", c.lr), visit("batch_size", c.batch_size);
     visit("updates_per_cycle", c.updates_per_cycle), visit("grad_penalty", c.grad_penalty);
     visit("reward_clip", c.reward_clip), visit("relabel_p", c.relabel_p);
-    visit("mismatch_p", c.mismatch_p);
+    visit("mismatch_p", c.mismatch_p), visit("bf16_matmul", c.bf16_matmul);
   }
 
   void Validate() const;

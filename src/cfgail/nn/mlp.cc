@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <optional>
 
 #if defined(__x86_64__)
 #include <immintrin.h>
@@ -84,6 +85,32 @@ struct Bf16Autocast {
   const at::ScalarType was_dtype = at::autocast::get_autocast_cpu_dtype();
 };
 
+// `net` on x: under bf16 the layers before the last Linear one in bfloat16 (that layer and what
+// follows it, e.g. a Tanh, in float32); under masked_relu each ReLU as h * 1[h > 0], the mask
+// carrying no gradient. [B, in] -> [B, out] float32
+torch::Tensor ForwardLayers(torch::nn::Sequential& net, const torch::Tensor& x, bool bf16,
+                            bool masked_relu) {
+  size_t last_linear = 0;
+  for (size_t i = 0; i < net->size(); ++i) {
+    if (net->ptr(i)->as<torch::nn::Linear>() != nullptr) last_linear = i;
+  }
+  auto layer = [&](size_t i, const torch::Tensor& h) {
+    if (masked_relu && net->ptr(i)->as<torch::nn::ReLU>() != nullptr) {
+      return h * (h > 0).to(h.scalar_type());
+    }
+    return (net->begin() + static_cast<long>(i))->forward(h);
+  };
+  torch::Tensor h = x;
+  {
+    std::optional<Bf16Autocast> autocast;
+    if (bf16) autocast.emplace();
+    for (size_t i = 0; i < last_linear; ++i) h = layer(i, h);
+  }
+  if (bf16) h = h.to(torch::kFloat);
+  for (size_t i = last_linear; i < net->size(); ++i) h = layer(i, h);
+  return h;
+}
+
 }  // namespace
 
 torch::nn::Sequential MakeMlp(int in_dim, const std::vector<int>& hidden, int out_dim,
@@ -133,21 +160,12 @@ void PolyakUpdate(const torch::nn::Module& source, torch::nn::Module& target, do
 }
 
 torch::Tensor ForwardBf16(torch::nn::Sequential& net, const torch::Tensor& x) {
-  // the last Linear layer and what follows it (e.g. a Tanh) stay in float32
-  size_t last_linear = 0;
-  for (size_t i = 0; i < net->size(); ++i) {
-    if (net->ptr(i)->as<torch::nn::Linear>() != nullptr) last_linear = i;
-  }
-  torch::Tensor h = x;
-  {
-    Bf16Autocast autocast;
-    for (auto layer = net->begin(); layer != net->begin() + last_linear; ++layer) {
-      h = layer->forward(h);
-    }
-  }
-  h = h.to(torch::kFloat);
-  for (auto layer = net->begin() + last_linear; layer != net->end(); ++layer) h = layer->forward(h);
-  return h;
+  return ForwardLayers(net, x, /*bf16=*/true, /*masked_relu=*/false);
+}
+
+torch::Tensor ForwardForInputGradient(torch::nn::Sequential& net, const torch::Tensor& x,
+                                      bool bf16) {
+  return ForwardLayers(net, x, bf16, /*masked_relu=*/true);
 }
 
 void SetNumThreads(int threads) {

@@ -28,6 +28,15 @@ void PolyakUpdate(const torch::nn::Module& source, torch::nn::Module& target, do
 // update`, rows "her" and "her bf16"). [B, in] -> [B, out] float32
 torch::Tensor ForwardBf16(torch::nn::Sequential& net, const torch::Tensor& x);
 
+// The forward of a Linear/ReLU Sequential (under `bf16` as ForwardBf16) with each ReLU written
+// as z * 1[z > 0], the mask detached: the same values and first derivatives, for a function of
+// the input gradient such as a gradient penalty. ReLU's second derivative is zero, but the double
+// backward of torch's ReLU still carries zero tensors back through every layer of the forward
+// (input and weight gradients of zeros); with the detached mask that part is never reached.
+// [B, in] -> [B, out]
+torch::Tensor ForwardForInputGradient(torch::nn::Sequential& net, const torch::Tensor& x,
+                                      bool bf16);
+
 // Sets LibTorch's intra-op threads and, when LibTorch runs on OpenBLAS, OpenBLAS's own pool (which
 // torch::set_num_threads leaves alone), so "one thread" means one core.
 void SetNumThreads(int threads);

@@ -4,6 +4,7 @@
 
 
 #include "cfgail/core/error.h"
+#include "cfgail/core/phase_times.h"
 #include "cfgail/nn/archive.h"
 #include "cfgail/nn/mlp.h"
 
@@ -144,6 +145,7 @@ DdpgMetrics Ddpg::Update(const DdpgBatch& batch) {
 void Ddpg::StepActor(const DdpgBatch& batch, DdpgMetrics& metrics) {
   // actor loss -Q(s, pi(s)) + action_l2 mean(pi^2) [+ bc_weight MSE(pi(s_E), a_E)] (eq. 10),
   // differentiated for the actor's parameters only (the critic's weight gradients are skipped)
+  ScopedPhase phase("ddpg/actor");
   Impl& m = *impl_;
   const auto pi = m.Forward(m.actor, batch.actor_in);
   auto actor_loss =
@@ -161,6 +163,7 @@ void Ddpg::StepActor(const DdpgBatch& batch, DdpgMetrics& metrics) {
 
 void Ddpg::StepCritic(const DdpgBatch& batch, DdpgMetrics& metrics) {
   // critic loss MSE(Q(s, a), y) (eq. 9)
+  ScopedPhase phase("ddpg/critic");
   Impl& m = *impl_;
   const auto target = TargetQ(batch);
   const auto q = m.QOf(m.critic, batch.critic_in, batch.actions);
@@ -173,6 +176,7 @@ void Ddpg::StepCritic(const DdpgBatch& batch, DdpgMetrics& metrics) {
 }
 
 void Ddpg::UpdateTargets() {
+  ScopedPhase phase("ddpg/targets");
   nn::PolyakUpdate(*impl_->actor, *impl_->actor_target, config_.polyak);
   nn::PolyakUpdate(*impl_->critic, *impl_->critic_target, config_.polyak);
 }

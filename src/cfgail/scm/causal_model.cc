@@ -60,8 +60,8 @@ struct CausalModel::Impl {
       : s_dim(s),
         g_dim(g),
         a_dim(a),
-        u_vae(s + g + a, config.u_dim, config.hidden),
-        m_vae(s + g + config.u_dim, config.m_dim, config.hidden),
+        u_vae(s + g + a, config.u_dim, config.hidden, config.bf16_matmul),
+        m_vae(s + g + config.u_dim, config.m_dim, config.hidden, config.bf16_matmul),
         u_optimiser(u_vae->parameters(), torch::optim::AdamOptions(config.lr)),
         m_optimiser(m_vae->parameters(), torch::optim::AdamOptions(config.lr)),
         mu_u_star(torch::zeros({config.u_dim}, torch::kFloat64)) {}
@@ -101,6 +101,20 @@ CausalModel::CausalModel(int s_dim, int g_dim, int a_dim, const ScmConfig& confi
 // s [B, s_dim], g [B, g_dim], a [B, a_dim]
 ScmMetrics CausalModel::Update(const torch::Tensor& s, const torch::Tensor& g,
                                const torch::Tensor& a) {
+  return Step(s, g, a).first;
+}
+
+// s [B, s_dim], g [B, g_dim], a [B, a_dim]
+ScmMetrics CausalModel::UpdateAndTrackNoise(const torch::Tensor& s, const torch::Tensor& g,
+                                            const torch::Tensor& a) {
+  auto [metrics, e_u] = Step(s, g, a);
+  AddToInferenceNoise(e_u);
+  return metrics;
+}
+
+std::pair<ScmMetrics, torch::Tensor> CausalModel::Step(const torch::Tensor& s,
+                                                       const torch::Tensor& g,
+                                                       const torch::Tensor& a) {
   Impl& impl = *impl_;
   ScmMetrics metrics;
 
@@ -114,11 +128,12 @@ ScmMetrics CausalModel::Update(const torch::Tensor& s, const torch::Tensor& g,
   metrics.u_kl = u_loss.kl.item<double>();
 
   // (2) u ~ q^u(u | s, g, a) from the updated encoder, no gradient into the u-VAE
-  torch::Tensor u;
+  torch::Tensor u, e_u;
   {
     torch::NoGradGuard no_grad;
     const auto [mu, logvar] = impl.u_vae->Encode(sga);
     u = Reparameterise(mu, logvar);
+    e_u = mu;
   }
 
   // (3) the m-VAE on (s, g, u), eq. 5
@@ -128,7 +143,7 @@ ScmMetrics CausalModel::Update(const torch::Tensor& s, const torch::Tensor& g,
   impl.m_optimiser.step();
   metrics.m_recon = m_loss.recon.item<double>();
   metrics.m_kl = m_loss.kl.item<double>();
-  return metrics;
+  return {metrics, e_u};
 }
 
 // e_u(s, g, a) = mu_u: [B, u_dim]
@@ -161,9 +176,14 @@ torch::Tensor CausalModel::Motivator(const torch::Tensor& s, const torch::Tensor
 // section 4.3: count-weighted running mean of e_u over every row ever passed
 void CausalModel::UpdateInferenceNoise(const torch::Tensor& s, const torch::Tensor& g,
                                        const torch::Tensor& a) {
-  const int64_t n = s.size(0);
+  AddToInferenceNoise(EncodeU(s, g, a));
+}
+
+// e_u [B, u_dim]
+void CausalModel::AddToInferenceNoise(const torch::Tensor& e_u) {
+  const int64_t n = e_u.size(0);
   if (n == 0) return;
-  const torch::Tensor batch_mean = EncodeU(s, g, a).to(torch::kFloat64).mean(0);
+  const torch::Tensor batch_mean = e_u.to(torch::kFloat64).mean(0);
   Impl& impl = *impl_;
   impl.mu_u_count += n;
   impl.mu_u_star += (batch_mean - impl.mu_u_star) * (static_cast<double>(n) / impl.mu_u_count);

@@ -34,6 +34,8 @@ struct ScmConfig {
   double cf_sigma = 0.05;                // std (m) of g' ~ N(g, diag(sigma^2))
   double cf_per_sample = 1.0;            // counterfactual rows per source row on D's policy side
   CounterfactualSource cf_source = CounterfactualSource::kPolicy;
+  // both VAEs' hidden-layer products in bfloat16 (nn::ForwardBf16), as ddpg.bf16_matmul
+  bool bf16_matmul = false;
 
   template <typename Self, typename Visit>
   static void Fields(Self& c, Visit&& visit) {
@@ -42,6 +44,7 @@ struct ScmConfig {
     visit("pretrain_iterations", c.pretrain_iterations);
     visit("updates_per_cycle", c.updates_per_cycle), visit("cf_sigma", c.cf_sigma);
     visit("cf_per_sample", c.cf_per_sample), visit("cf_source", c.cf_source);
+    visit("bf16_matmul", c.bf16_matmul);
   }
 
   void Validate() const;
@@ -69,6 +72,11 @@ class CausalModel {
   // One alternating step (Fig. 2): update the u-VAE on (s, g, a) with eq. 4, sample u from the
   // updated q^u, update the m-VAE on (s, g, u) with eq. 5. s [B, s_dim], g [B, g_dim], a [B, a_dim].
   ScmMetrics Update(const torch::Tensor& s, const torch::Tensor& g, const torch::Tensor& a);
+  // Update, then mu_u* over the same rows from the e_u the step drew u around (the updated
+  // encoder's): what UpdateInferenceNoise(s, g, a) right after Update computes, without
+  // encoding the rows a second time.
+  ScmMetrics UpdateAndTrackNoise(const torch::Tensor& s, const torch::Tensor& g,
+                                 const torch::Tensor& a);
 
   // e_u(s, g, a) = mu_u [B, u_dim], no gradient.
   torch::Tensor EncodeU(const torch::Tensor& s, const torch::Tensor& g, const torch::Tensor& a);
@@ -90,6 +98,12 @@ class CausalModel {
   const ScmConfig& Config() const { return config_; }
 
  private:
+  // Update's step; also returns e_u(s, g, a) [B, u_dim] of the updated u-encoder
+  std::pair<ScmMetrics, torch::Tensor> Step(const torch::Tensor& s, const torch::Tensor& g,
+                                            const torch::Tensor& a);
+  // mu_u* <- the count-weighted mean with the rows of e_u [B, u_dim]
+  void AddToInferenceNoise(const torch::Tensor& e_u);
+
   struct Impl;
   std::shared_ptr<Impl> impl_;
   ScmConfig config_;

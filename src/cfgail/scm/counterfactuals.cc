@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cfgail/core/phase_times.h"
 #include "cfgail/nn/tensor_rows.h"
 
 namespace cfgail::scm {
@@ -34,9 +35,13 @@ Counterfactuals MakeCounterfactuals(CausalModel& model, const torch::Tensor& s,
                                     const std::vector<float>& g_raw,
                                     const nn::Normaliser& goal_norm, Rng& rng, const Actor& actor) {
   Counterfactuals cf;
-  cf.goals = SampleCounterfactualGoals(g_raw, static_cast<int>(g.size(1)), model.Config(),
-                                       goal_norm, rng);
+  {
+    ScopedPhase phase("cf/goals");
+    cf.goals = SampleCounterfactualGoals(g_raw, static_cast<int>(g.size(1)), model.Config(),
+                                         goal_norm, rng);
+  }
   // abduction and prediction: m' = e_m(s, g', e_u(s, g, a)) (eq. 6)
+  ScopedPhase phase("cf/motivators");
   cf.s = s.index_select(0, cf.goals.index);
   cf.m_prime = model.CounterfactualMotivator(cf.s, g.index_select(0, cf.goals.index),
                                              a.index_select(0, cf.goals.index),

@@ -26,8 +26,8 @@ torch::Tensor Reparameterise(const torch::Tensor& mu, const torch::Tensor& logva
   return mu + (0.5 * logvar).exp() * torch::randn_like(mu);
 }
 
-VaeImpl::VaeImpl(int in_dim, int latent_dim, const std::vector<int>& hidden)
-    : in_dim_(in_dim), latent_dim_(latent_dim) {
+VaeImpl::VaeImpl(int in_dim, int latent_dim, const std::vector<int>& hidden, bool bf16)
+    : in_dim_(in_dim), latent_dim_(latent_dim), bf16_(bf16) {
   encoder_ = register_module("encoder", nn::MakeMlp(in_dim, hidden, 2 * latent_dim));
   decoder_ = register_module("decoder", nn::MakeMlp(latent_dim, hidden, in_dim));
 }
@@ -36,12 +36,15 @@ VaeImpl::VaeImpl(int in_dim, int latent_dim, const std::vector<int>& hidden)
 std::pair<torch::Tensor, torch::Tensor> VaeImpl::Encode(const torch::Tensor& x) {
   TORCH_CHECK(x.dim() == 2 && x.size(1) == in_dim_, "Vae: expected input [B, ", in_dim_, "], got ",
               x.sizes());
-  const auto halves = encoder_->forward(x).chunk(2, /*dim=*/1);
+  const torch::Tensor out = bf16_ ? nn::ForwardBf16(encoder_, x) : encoder_->forward(x);
+  const auto halves = out.chunk(2, /*dim=*/1);
   return {halves[0], halves[1]};
 }
 
 // z [B, latent_dim] -> [B, in_dim]
-torch::Tensor VaeImpl::Decode(const torch::Tensor& z) { return decoder_->forward(z); }
+torch::Tensor VaeImpl::Decode(const torch::Tensor& z) {
+  return bf16_ ? nn::ForwardBf16(decoder_, z) : decoder_->forward(z);
+}
 
 // x [B, in_dim] -> losses (eq. 4 for the u-VAE, eq. 5 for the m-VAE)
 VaeLoss VaeImpl::Loss(const torch::Tensor& x, double kl_weight) {

@@ -18,8 +18,9 @@ struct VaeLoss {
 
 class VaeImpl : public torch::nn::Module {
  public:
-  // encoder in_dim -> hidden -> 2 * latent_dim, decoder latent_dim -> hidden -> in_dim (ReLU)
-  VaeImpl(int in_dim, int latent_dim, const std::vector<int>& hidden);
+  // encoder in_dim -> hidden -> 2 * latent_dim, decoder latent_dim -> hidden -> in_dim (ReLU);
+  // under `bf16` both run their hidden-layer products in bfloat16 (nn::ForwardBf16)
+  VaeImpl(int in_dim, int latent_dim, const std::vector<int>& hidden, bool bf16 = false);
 
   // x [B, in_dim] -> (mu, logvar), each [B, latent_dim]
   std::pair<torch::Tensor, torch::Tensor> Encode(const torch::Tensor& x);
@@ -31,6 +32,7 @@ class VaeImpl : public torch::nn::Module {
  private:
   int in_dim_;
   int latent_dim_;
+  bool bf16_;
   torch::nn::Sequential encoder_{nullptr};
   torch::nn::Sequential decoder_{nullptr};
 };

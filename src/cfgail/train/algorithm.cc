@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 
+#include "cfgail/core/phase_times.h"
 #include "cfgail/train/rollout.h"
 
 namespace cfgail::train {
@@ -52,9 +53,11 @@ void RunAlgorithm1(RunState& run, int last_epoch, const EpochEnd& end, ProgressL
     for (int cycle = 0; cycle < c.cycles; ++cycle) {
       // interaction with the environment: D_pi <- {(s, g, a) ~ pi}, R <- R u D_pi
       for (int k = 0; k < c.episodes_per_cycle; ++k) {
+        ScopedPhase phase("rollouts");
         const data::Episode e = RunEpisode(
             *run.env, explorer, SplitSeed(SplitSeed(c.seed, kTrainEpisodes), run.episodes++));
         StoreEpisode(e, R);
+        ScopedPhase normalisers("normalisers");
         agent.UpdateNormalisers(e, run.norm_rng);
         run.env_steps += e.Steps();
         train_successes += e.FinalSuccess();

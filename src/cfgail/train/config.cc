@@ -92,6 +92,13 @@ void ApplyOverride(Json& config, const std::string& assignment) {
   }
   const std::string path = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
+  // the shorthand for every network's bfloat16 products
+  if (path == "bf16") {
+    for (const char* key : {"ddpg.bf16_matmul", "discriminator.bf16_matmul", "scm.bf16_matmul"}) {
+      ApplyOverride(config, std::string(key) + "=" + text);
+    }
+    return;
+  }
   Json value;
   try {
     value = Json::parse(text);

@@ -108,6 +108,8 @@ struct TrainConfig {
 };
 
 // Applies "a.b=value" (value parsed as JSON, else taken as a string) to a config JSON object.
+// "bf16=true" is short for ddpg.bf16_matmul, discriminator.bf16_matmul and scm.bf16_matmul:
+// every network's hidden-layer products in bfloat16.
 void ApplyOverride(Json& config, const std::string& assignment);
 
 }  // namespace cfgail::train

@@ -5,6 +5,7 @@
 
 #include "cfgail/core/error.h"
 #include "cfgail/core/json.h"
+#include "cfgail/core/phase_times.h"
 #include "cfgail/nn/tensor_rows.h"
 
 namespace cfgail::train {
@@ -143,22 +144,34 @@ Metrics Learner::UpdatePolicy(rl::ReplayBuffer& policy, rl::ReplayBuffer* expert
   MetricMeans mean;
   for (int k = 0; k < c.updates_per_cycle; ++k) {
     // a batch of R, relabelled at future_p, with expert_mix expert rows appended
-    rl::TransitionBatch b = policy.Sample(c.batch_size, c.future_p, env_reward_);
-    if (c.expert_mix > 0 && expert) Append(b, expert->Sample(c.expert_mix, c.future_p, env_reward_));
-    const Rows r = Normalise(b);
+    Rows r, e;
+    {
+      ScopedPhase phase("policy/sampling");
+      rl::TransitionBatch b = policy.Sample(c.batch_size, c.future_p, env_reward_);
+      if (c.expert_mix > 0 && expert) {
+        Append(b, expert->Sample(c.expert_mix, c.future_p, env_reward_));
+      }
+      r = Normalise(b);
+      if (c.ddpg.bc_weight > 0 && expert) e = Sample(*expert, c.batch_size, c.future_p);
+    }
     // eq. 9's target uses the method's reward and the actor's input at s'
     rl::DdpgBatch batch;
-    batch.actor_in = ActorIn(r.s, r.g);
-    batch.next_actor_in = ActorIn(r.s_next, r.g);
-    batch.critic_in = torch::cat({r.s, r.g}, 1);
-    batch.next_critic_in = torch::cat({r.s_next, r.g}, 1);
-    batch.actions = r.a;
-    batch.rewards = Reward(r);
-    if (c.stop_bootstrap_on_success) batch.stop_bootstrap = (r.r_env == 0).to(torch::kFloat32);
-    if (c.ddpg.bc_weight > 0 && expert) {
-      const Rows e = Sample(*expert, c.batch_size, c.future_p);
-      batch.bc_actor_in = ActorIn(e.s, e.g);
-      batch.bc_actions = e.a;
+    {
+      ScopedPhase phase("policy/actor_inputs");
+      batch.actor_in = ActorIn(r.s, r.g);
+      batch.next_actor_in = ActorIn(r.s_next, r.g);
+      batch.critic_in = torch::cat({r.s, r.g}, 1);
+      batch.next_critic_in = torch::cat({r.s_next, r.g}, 1);
+      batch.actions = r.a;
+      if (c.stop_bootstrap_on_success) batch.stop_bootstrap = (r.r_env == 0).to(torch::kFloat32);
+      if (e.n > 0) {
+        batch.bc_actor_in = ActorIn(e.s, e.g);
+        batch.bc_actions = e.a;
+      }
+    }
+    {
+      ScopedPhase phase("policy/reward");
+      batch.rewards = Reward(r);
     }
     // eq. 9 (critic) and eq. 10 (actor)
     const rl::DdpgMetrics m = ddpg_.Update(batch);
@@ -217,11 +230,19 @@ Metrics GoalGail::UpdateDiscriminator(rl::ReplayBuffer& policy, rl::ReplayBuffer
   const gail::DiscriminatorConfig& c = disc_->Config();
   MetricMeans mean;
   for (int k = 0; k < c.updates_per_cycle; ++k) {
-    const Rows p = Sample(policy, c.batch_size, c.relabel_p);
-    const Rows e = Sample(expert, c.batch_size, c.relabel_p);
+    Rows p, e;
+    {
+      ScopedPhase phase("d/sampling");
+      p = Sample(policy, c.batch_size, c.relabel_p);
+      e = Sample(expert, c.batch_size, c.relabel_p);
+    }
     // eq. 8's batch (eq. 7 without counterfactual rows), then one step of D on it
-    const gail::DiscriminatorBatch batch =
-        gail::AssembleBatch(e.Tuples(), p.Tuples(), CounterfactualRows(p, e, rng), c.mismatch_p);
+    const torch::Tensor counterfactuals = CounterfactualRows(p, e, rng);
+    gail::DiscriminatorBatch batch;
+    {
+      ScopedPhase phase("d/batch");
+      batch = gail::AssembleBatch(e.Tuples(), p.Tuples(), counterfactuals, c.mismatch_p);
+    }
     const gail::DiscriminatorMetrics m = disc_->Update(batch.expert_in, batch.policy_in);
     mean.Add("gail/loss", m.loss);
     mean.Add("gail/accuracy", m.accuracy);
@@ -270,9 +291,13 @@ Metrics CfGoalGail::PretrainScm(rl::ReplayBuffer& expert) {
   // Algorithm 1: D_SCM <- D_E, n updates of eq. 4 and eq. 5
   MetricMeans mean;
   for (int k = 0; k < config_.scm.pretrain_iterations; ++k) {
-    const Rows e = Sample(expert, config_.scm.batch_size, config_.future_p);
-    const scm::ScmMetrics m = scm_.Update(e.s, e.g, e.a);
-    scm_.UpdateInferenceNoise(e.s, e.g, e.a);
+    Rows e;
+    {
+      ScopedPhase phase("scm/sampling");
+      e = Sample(expert, config_.scm.batch_size, config_.future_p);
+    }
+    ScopedPhase phase("scm/update");
+    const scm::ScmMetrics m = scm_.UpdateAndTrackNoise(e.s, e.g, e.a);
     mean.Add("scm/pretrain_u_recon", m.u_recon);
     mean.Add("scm/pretrain_m_recon", m.m_recon);
   }
@@ -284,11 +309,15 @@ Metrics CfGoalGail::FinetuneScm(rl::ReplayBuffer& policy, rl::ReplayBuffer& expe
   const scm::ScmConfig& c = config_.scm;
   MetricMeans mean;
   for (int k = 0; k < c.updates_per_cycle; ++k) {
-    rl::TransitionBatch b = expert.Sample(c.batch_size / 2, config_.future_p, env_reward_);
-    Append(b, policy.Sample(c.batch_size - c.batch_size / 2, config_.future_p, env_reward_));
-    const Rows r = Normalise(b);
-    const scm::ScmMetrics m = scm_.Update(r.s, r.g, r.a);
-    scm_.UpdateInferenceNoise(r.s, r.g, r.a);
+    Rows r;
+    {
+      ScopedPhase phase("scm/sampling");
+      rl::TransitionBatch b = expert.Sample(c.batch_size / 2, config_.future_p, env_reward_);
+      Append(b, policy.Sample(c.batch_size - c.batch_size / 2, config_.future_p, env_reward_));
+      r = Normalise(b);
+    }
+    ScopedPhase phase("scm/update");
+    const scm::ScmMetrics m = scm_.UpdateAndTrackNoise(r.s, r.g, r.a);
     mean.Add("scm/u_recon", m.u_recon);
     mean.Add("scm/u_kl", m.u_kl);
     mean.Add("scm/m_recon", m.m_recon);
@@ -301,6 +330,7 @@ Metrics CfGoalGail::FinetuneScm(rl::ReplayBuffer& policy, rl::ReplayBuffer& expe
 scm::Counterfactuals CfGoalGail::Counterfactuals(const Rows& source, Rng& rng) {
   const scm::Actor actor = [this](const torch::Tensor& s, const torch::Tensor& g,
                                   const torch::Tensor& m) {
+    ScopedPhase phase("cf/actions");
     return ddpg_.Act(WithMotivator(s, g, m));
   };
   return scm::MakeCounterfactuals(scm_, source.s, source.g, source.a, source.g_raw, goal_norm_,
@@ -308,6 +338,7 @@ scm::Counterfactuals CfGoalGail::Counterfactuals(const Rows& source, Rng& rng) {
 }
 
 torch::Tensor CfGoalGail::CounterfactualRows(const Rows& policy, const Rows& expert, Rng& rng) {
+  ScopedPhase phase("cf/rows");
   const bool from_expert = config_.scm.cf_source == scm::CounterfactualSource::kExpert;
   const scm::Counterfactuals cf = Counterfactuals(from_expert ? expert : policy, rng);
   return gail::JoinTuples({cf.s, cf.goals.normalised, cf.a_prime});

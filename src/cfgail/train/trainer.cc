@@ -11,6 +11,7 @@
 
 #include "cfgail/core/error.h"
 #include "cfgail/core/files.h"
+#include "cfgail/core/phase_times.h"
 #include "cfgail/core/progress.h"
 #include "cfgail/core/rng.h"
 #include "cfgail/core/run_lock.h"
@@ -139,11 +140,15 @@ struct Trainer::Impl : RunState {
 
   // the per-epoch evaluation: test episodes, D samples, trajectories, counterfactual quality
   void EvaluateEpoch(Metrics& row) {
-    const std::vector<data::Episode> tests =
-        RunEpisodes(*env, agent->Policy(), config.test_episodes,
-                    SplitSeed(SplitSeed(config.seed, kTestEpisodes), epoch));
+    std::vector<data::Episode> tests;
+    {
+      ScopedPhase phase("epoch/test_episodes");
+      tests = RunEpisodes(*env, agent->Policy(), config.test_episodes,
+                          SplitSeed(SplitSeed(config.seed, kTestEpisodes), epoch));
+    }
     row["test/success_rate"] = SuccessRate(tests);
     if (!expert_buffer) return;
+    ScopedPhase phase("epoch/probes");
     const RewardSamples samples =
         agent->SampleRewards(*buffer, *expert_buffer, config.reward_samples, log_rng);
     AppendRewardSamples(run_dir / "rewards" / "samples.csv.gz", epoch, samples);
@@ -172,6 +177,7 @@ struct Trainer::Impl : RunState {
   EpochEnd Hooks() {
     return {[this](Metrics& row) { EvaluateEpoch(row); },
             [this] {
+              ScopedPhase phase("epoch/checkpoint");
               SaveCheckpoint(*this, run_dir);
               WriteCsv(run_dir / "progress.csv", ProgressColumns(), rows);
             }};
