@@ -157,7 +157,10 @@ void Ddpg::StepActor(const DdpgBatch& batch, DdpgMetrics& metrics) {
   }
   auto grads = torch::autograd::grad({actor_loss}, m.actor_params);
   for (size_t i = 0; i < grads.size(); ++i) m.actor_params[i].mutable_grad() = grads[i];
-  m.actor_opt.step();
+  {
+    ScopedPhase adam("ddpg/adam");
+    m.actor_opt.step();
+  }
   metrics.actor_loss = actor_loss.item<double>();
 }
 
@@ -170,7 +173,10 @@ void Ddpg::StepCritic(const DdpgBatch& batch, DdpgMetrics& metrics) {
   const auto critic_loss = torch::mse_loss(q, target);
   m.critic_opt.zero_grad();
   critic_loss.backward();
-  m.critic_opt.step();
+  {
+    ScopedPhase adam("ddpg/adam");
+    m.critic_opt.step();
+  }
   metrics.critic_loss = critic_loss.item<double>();
   metrics.q_mean = q.mean().item<double>();
 }

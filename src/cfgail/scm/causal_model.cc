@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cfgail/core/error.h"
+#include "cfgail/core/phase_times.h"
 #include "cfgail/nn/archive.h"
 #include "cfgail/scm/vae.h"
 
@@ -123,7 +124,10 @@ std::pair<ScmMetrics, torch::Tensor> CausalModel::Step(const torch::Tensor& s,
   const VaeLoss u_loss = impl.u_vae->Loss(sga, config_.kl_weight);
   impl.u_optimiser.zero_grad();
   u_loss.total.backward();
-  impl.u_optimiser.step();
+  {
+    ScopedPhase adam("scm/adam");
+    impl.u_optimiser.step();
+  }
   metrics.u_recon = u_loss.recon.item<double>();
   metrics.u_kl = u_loss.kl.item<double>();
 
@@ -140,7 +144,10 @@ std::pair<ScmMetrics, torch::Tensor> CausalModel::Step(const torch::Tensor& s,
   const VaeLoss m_loss = impl.m_vae->Loss(torch::cat({s, g, u}, /*dim=*/1), config_.kl_weight);
   impl.m_optimiser.zero_grad();
   m_loss.total.backward();
-  impl.m_optimiser.step();
+  {
+    ScopedPhase adam("scm/adam");
+    impl.m_optimiser.step();
+  }
   metrics.m_recon = m_loss.recon.item<double>();
   metrics.m_kl = m_loss.kl.item<double>();
   return {metrics, e_u};
