@@ -26,9 +26,11 @@ set(CFGAIL_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with Debian's h5py and
 include(cmake/cfgail_helpers.cmake)
 include(CTest)
 
-# modules, in dependency order: core <- env <- expert; core <- data; core <- nn <- rl <- {gail, scm} <- train
+# modules, in dependency order: core <- env <- expert; core <- data; core <- nn <- rl <- {gail, scm} <- train;
+# env <- viz
 add_subdirectory(src/cfgail/core)
 add_subdirectory(src/cfgail/env)
+add_subdirectory(src/cfgail/viz)
 add_subdirectory(src/cfgail/expert)
 add_subdirectory(src/cfgail/data)
 add_subdirectory(src/cfgail/nn)

@@ -6,6 +6,8 @@ function(cfgail_library name)
   target_link_libraries(${name} PUBLIC ${ARG_DEPS})
   target_compile_options(${name} PRIVATE -Wall -Wextra)
   set_property(TARGET ${name} PROPERTY JOB_POOL_COMPILE heavy)
+  # position-independent, so that the Python module (python/) can link every module in
+  set_property(TARGET ${name} PROPERTY POSITION_INDEPENDENT_CODE ON)
 endfunction()
 
 # cfgail_test(NAME LABEL label SOURCES ... DEPS ...): a gtest binary whose cases ctest lists one by one.

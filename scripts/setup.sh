@@ -11,6 +11,8 @@ packages=(
   libhdf5-dev zlib1g-dev              # Minari-layout datasets; gzipped reward samples
   libcli11-dev nlohmann-json3-dev     # command line, JSON
   libgtest-dev libbenchmark-dev       # tests, benchmarks
+  libegl-dev libegl-mesa0 libgl1-mesa-dri  # offscreen rendering: headless EGL, Mesa's llvmpipe
+  libavcodec-dev libavformat-dev libswscale-dev  # MP4 videos (H.264 by libx264)
   python3 python3-h5py python3-numpy python3-matplotlib  # dataset interop test, figures
 )
 
