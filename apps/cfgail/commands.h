@@ -4,6 +4,10 @@
 
 #include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
+
+#include "cfgail/data/episode.h"
+#include "cfgail/viz/episode_video.h"
 
 namespace cfgail::app {
 
@@ -14,5 +18,16 @@ void AddTrainCommand(CLI::App& app, const std::string& command_line);
 void AddEvalCommand(CLI::App& app);
 void AddRefitCommand(CLI::App& app);
 void AddBenchCommand(CLI::App& app);
+void AddRenderCommand(CLI::App& app);
+
+// Videos (render_command.cc), shared by `cfgail render` and `cfgail demos --video`.
+// The episodes as viz/ replays them; d[i] (may be absent) is D along episodes[i].
+std::vector<viz::ShownEpisode> ShownEpisodes(const std::vector<data::Episode>& episodes,
+                                             const std::vector<std::vector<float>>& d = {});
+// --frames, --width, --height and --camera into `options`.
+void AddVideoOptions(CLI::App& cmd, viz::VideoOptions& options);
+// "wrote <path>" for each output, then episodes, success, frames, size, seconds and frames/s.
+void PrintVideoSummary(const viz::VideoOptions& options, const viz::VideoSummary& summary,
+                       const std::vector<data::Episode>& episodes);
 
 }  // namespace cfgail::app

@@ -1,11 +1,12 @@
-// `cfgail demos` records expert demonstrations into a Minari-layout dataset; `cfgail inspect`
-// validates one and prints its summary.
+// `cfgail demos` records expert demonstrations into a Minari-layout dataset (and with --video
+// renders them); `cfgail inspect` validates one and prints its summary.
 #include <cstdio>
 #include <iostream>
 
 #include "cfgail/core/error.h"
 #include "cfgail/core/progress.h"
 #include "cfgail/data/minari_dataset.h"
+#include "cfgail/env/fetch_env.h"
 #include "cfgail/env/goal_env.h"
 #include "cfgail/train/rollout.h"
 #include "commands.h"
@@ -35,6 +36,7 @@ void AddDemosCommand(CLI::App& app) {
   auto out = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
   auto force = std::make_shared<bool>(false);
+  auto video = std::make_shared<viz::VideoOptions>();
   cmd->add_option("--env", *env_name, "Task: FetchReach, FetchPush, FetchPickAndPlace, FetchSlide")
       ->capture_default_str();
   cmd->add_option("--episodes", *episodes, "Number of episodes to record (> 0)")
@@ -47,10 +49,15 @@ void AddDemosCommand(CLI::App& app) {
   cmd->add_flag("--force", *force,
                 "Replace an existing dataset that cfgail wrote at <out>/data (anything else "
                 "there is never replaced)");
+  cmd->add_option("--video", video->video,
+                  "Also render the recorded episodes into this MP4 (as `cfgail render` does)");
+  AddVideoOptions(*cmd, *video);
   cmd->callback([=] {
     if (*episodes <= 0) {
       throw Error("--episodes must be a positive integer, got " + std::to_string(*episodes));
     }
+    const bool render = !video->video.empty() || !video->frames.empty();
+    if (render) viz::CheckVideoOptions(*video);
     const auto overwrite = *force ? data::Overwrite::kOwnDataset : data::Overwrite::kNever;
     data::CheckDatasetTarget(*out, overwrite);
     auto env = env::MakeEnv(*env_name);
@@ -67,6 +74,14 @@ void AddDemosCommand(CLI::App& app) {
     const data::DatasetSummary summary = data::Summarise(data::ReadDataset(*out, *env_name));
     if (!*json) std::printf("wrote %s\n", out->c_str());
     PrintSummary(summary, *json);
+    // the recorded episodes replayed and rendered (no summary line with --json)
+    if (render) {
+      env::FetchEnv fetch(env::FetchTaskByName(*env_name));
+      video->title = *env_name + "  expert demos";
+      const viz::VideoSummary shown =
+          viz::RenderEpisodes(fetch, ShownEpisodes(demos.episodes), *video);
+      if (!*json) PrintVideoSummary(*video, shown, demos.episodes);
+    }
   });
 }
 

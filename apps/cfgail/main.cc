@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
   cfgail::app::AddEvalCommand(app);
   cfgail::app::AddRefitCommand(app);
   cfgail::app::AddBenchCommand(app);
+  cfgail::app::AddRenderCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -10,25 +10,11 @@
 #include <vector>
 
 #include "cfgail/core/json.h"
+#include "tests/apps/run_cli.h"
 
 namespace cfgail {
 namespace {
 namespace fs = std::filesystem;
-
-struct Result {
-  int exit_code;
-  std::string output;  // stdout and stderr together
-};
-
-Result RunCli(const std::string& args) {
-  const std::string command = std::string(CFGAIL_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  std::array<char, 4096> buf;
-  while (size_t n = fread(buf.data(), 1, buf.size(), pipe)) output.append(buf.data(), n);
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), output};
-}
 
 fs::path Fresh(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("cfgail_cli_test_" + name);
@@ -45,7 +31,7 @@ void ExpectFailure(const std::string& args, const std::string& mention) {
 TEST(CliTest, HelpListsEverySubcommand) {
   const Result r = RunCli("--help");
   EXPECT_EQ(r.exit_code, 0);
-  for (const char* sub : {"demos", "inspect", "train", "eval", "refit-d", "bench"}) {
+  for (const char* sub : {"demos", "inspect", "train", "eval", "refit-d", "bench", "render"}) {
     EXPECT_NE(r.output.find(sub), std::string::npos) << sub;
     EXPECT_EQ(RunCli(std::string(sub) + " --help").exit_code, 0) << sub;
   }
