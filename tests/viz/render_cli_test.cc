@@ -3,6 +3,7 @@
 // line gives frames/s; bad input (no checkpoint, an unwritable output, zero episodes) is one clear
 // error with no file left behind.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -24,10 +25,11 @@ fs::path Fresh(const std::string& name) {
   return dir;
 }
 
-// a one-epoch goalgail run on FetchReach, made once for the suite
+// a one-epoch goalgail run on FetchReach, made once per test process (ctest runs each test in
+// its own, maybe side by side)
 const fs::path& TinyRun() {
   static const fs::path run = [] {
-    const fs::path dir = Fresh("run") / "run";
+    const fs::path dir = Fresh("run_" + std::to_string(getpid())) / "run";
     const Result r =
         RunCli("train --env FetchReach --method goalgail --epochs 1 --seed 3 --quiet --run " +
                dir.string() +
