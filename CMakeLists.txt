@@ -39,6 +39,7 @@ add_subdirectory(src/cfgail/gail)
 add_subdirectory(src/cfgail/scm)
 add_subdirectory(src/cfgail/train)
 add_subdirectory(apps/cfgail)
+add_subdirectory(python)
 add_subdirectory(bench)
 
 if(BUILD_TESTING)

@@ -306,6 +306,8 @@ double Trainer::LastTestSuccess() const {
   return impl_->rows.empty() ? 0.0 : impl_->rows.back().at("test/success_rate");
 }
 
+expert::Policy& Trainer::Policy() { return impl_->agent->Policy(); }
+
 std::vector<data::Episode> Trainer::TestEpisodes(int episodes, uint64_t seed) {
   return RunEpisodes(*impl_->env, impl_->agent->Policy(), episodes, seed);
 }

@@ -12,6 +12,7 @@
 
 #include "cfgail/core/json.h"
 #include "cfgail/data/episode.h"
+#include "cfgail/expert/policy.h"
 #include "cfgail/train/agent.h"
 #include "cfgail/train/config.h"
 
@@ -43,6 +44,8 @@ class Trainer {
   const TrainConfig& Config() const;
   // the last epoch's test success rate (0 before the first epoch)
   double LastTestSuccess() const;
+  // The current deterministic policy (what test episodes and `cfgail eval` run).
+  expert::Policy& Policy();
   // `episodes` episodes of the current deterministic policy, seeded from `seed`.
   std::vector<data::Episode> TestEpisodes(int episodes, uint64_t seed);
   // Success rate of TestEpisodes(episodes, seed).

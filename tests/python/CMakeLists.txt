@@ -1,0 +1,5 @@
+# the Python module, tested through python3 against the cfgail binary's own results
+add_test(NAME PythonModuleTest.MatchesTheCommandLine
+         COMMAND ${CFGAIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/module_test.py $<TARGET_FILE:cfgail>)
+set_tests_properties(PythonModuleTest.MatchesTheCommandLine PROPERTIES
+                     LABELS env TIMEOUT 300 ENVIRONMENT PYTHONPATH=${CMAKE_BINARY_DIR}/python)

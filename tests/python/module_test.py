@@ -1,0 +1,227 @@
+"""The Python module against the cfgail binary: the env replays a C++ rollout (a recorded demo) of
+the same seed and actions exactly, compute_reward equals the step reward, expert success matches
+`cfgail demos`, a policy loaded from a tiny run acts as `cfgail eval` did, datasets round-trip,
+and bad input raises ValueError with a clear message.
+
+usage: module_test.py CFGAIL_BINARY   (with PYTHONPATH=build/python)
+"""
+import csv
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import threading
+import unittest
+
+import numpy as np
+
+import cfgail
+
+BINARY = None
+EVAL_SEED = 1000003  # `cfgail eval`'s default seed
+
+
+def run_cli(*args):
+    """Runs `cfgail args...`, failing the test on a non-zero exit; returns stdout."""
+    r = subprocess.run([BINARY, *args], capture_output=True, text=True)
+    if r.returncode != 0:
+        raise AssertionError(f"cfgail {' '.join(args)}: exit {r.returncode}\n{r.stderr}")
+    return r.stdout
+
+
+class ModuleTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="cfgail_python_test_")
+        # expert demos from the command line, 3 episodes of each task below
+        cls.demos = {}
+        for task in ("FetchPush", "FetchSlide"):
+            out = os.path.join(cls.tmp, task)
+            cls.demos[task] = json.loads(run_cli("demos", "--env", task, "--episodes", "3",
+                                                 "--seed", "5", "--out", out, "--json"))
+            cls.demos[task]["dir"] = out
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp)
+
+    def test_env_replays_a_cpp_rollout_exactly(self):
+        data = cfgail.read_dataset(self.demos["FetchPush"]["dir"], env="FetchPush")
+        self.assertEqual(data["info"]["env_name"], "FetchPush")
+        env = cfgail.make("FetchPush")
+        for ep in data["episodes"]:
+            obs, info = env.reset(seed=ep["seed"])
+            self.assertEqual(info, {})
+            recorded = ep["observations"]
+            for key in ("observation", "achieved_goal", "desired_goal"):
+                self.assertEqual(obs[key].dtype, np.float64)
+                np.testing.assert_array_equal(obs[key], recorded[key][0])
+            for t, action in enumerate(ep["actions"]):
+                obs, reward, terminated, truncated, info = env.step(action)
+                for key in ("observation", "achieved_goal", "desired_goal"):
+                    np.testing.assert_array_equal(obs[key], recorded[key][t + 1], err_msg=f"{key} t={t}")
+                self.assertEqual(reward, ep["rewards"][t])
+                self.assertFalse(terminated)
+                self.assertEqual(truncated, t == len(ep["actions"]) - 1)
+                self.assertEqual(info["is_success"], float(ep["infos"]["success"][t + 1]))
+
+    def test_compute_reward_equals_the_step_reward(self):
+        env = cfgail.make("FetchPush")
+        rng = np.random.default_rng(0)
+        obs, _ = env.reset(seed=2)
+        achieved, desired, rewards = [], [], []
+        for _ in range(env.max_episode_steps):
+            obs, reward, _, _, info = env.step(rng.uniform(-1, 1, 4))
+            self.assertEqual(env.compute_reward(obs["achieved_goal"], obs["desired_goal"], info), reward)
+            achieved.append(obs["achieved_goal"])
+            desired.append(obs["desired_goal"])
+            rewards.append(reward)
+        # batched, over any leading axes; a goal set on the achieved goal is a success
+        batch = env.compute_reward(np.array(achieved), np.array(desired), None)
+        np.testing.assert_array_equal(batch, rewards)
+        self.assertEqual(batch.shape, (env.max_episode_steps,))
+        grid = np.array(achieved).reshape(5, 10, 3)
+        self.assertEqual(env.compute_reward(grid, grid, None).shape, (5, 10))
+        self.assertTrue(np.all(env.compute_reward(grid, grid, None) == 0.0))
+
+    def test_spaces_have_gymnasiums_fields(self):
+        env = cfgail.make("FetchPush")
+        space = env.observation_space
+        self.assertEqual(set(space.spaces), {"observation", "achieved_goal", "desired_goal"})
+        self.assertEqual(space["observation"].shape, (25,))
+        self.assertEqual(space["desired_goal"].shape, (3,))
+        self.assertEqual(space["observation"].dtype, np.float64)
+        self.assertTrue(np.all(np.isinf(space["observation"].low)))
+        self.assertEqual(env.action_space.shape, (4,))
+        np.testing.assert_array_equal(env.action_space.low, -np.ones(4))
+        np.testing.assert_array_equal(env.action_space.high, np.ones(4))
+        self.assertEqual(env.spec.max_episode_steps, 50)
+        obs, _ = env.reset(seed=0)
+        self.assertTrue(space.contains(obs))
+        self.assertTrue(env.action_space.contains(env.action_space.sample()))
+        self.assertEqual(cfgail.make("FetchReach").observation_space["observation"].shape, (10,))
+
+    def test_expert_success_matches_cfgail_demos(self):
+        for task, demos in self.demos.items():
+            env = cfgail.make(task)
+            expert = cfgail.expert(env)
+            successes = 0
+            for i in range(demos["episodes"]):
+                obs, _ = env.reset(seed=cfgail.split_seed(5, i))
+                expert.reset()
+                for _ in range(env.max_episode_steps):
+                    obs, _, _, _, info = env.step(expert.act(obs))
+                successes += info["is_success"]
+            self.assertEqual(successes / demos["episodes"], demos["success_rate"], task)
+        # the stateless rule acts on any obs
+        env = cfgail.make("FetchPush")
+        obs, _ = env.reset(seed=1)
+        action = cfgail.expert("FetchPush").act(obs)
+        self.assertEqual(action.shape, (4,))
+        np.testing.assert_array_equal(action, cfgail.expert(env).act(obs))
+
+    def test_dataset_round_trip(self):
+        data = cfgail.read_dataset(self.demos["FetchPush"]["dir"])
+        out = os.path.join(self.tmp, "copy")
+        cfgail.write_dataset(out, data["episodes"], env="FetchPush", algorithm_name="copied")
+        again = cfgail.read_dataset(out, env="FetchPush")
+        self.assertEqual(again["info"]["algorithm_name"], "copied")
+        for a, b in zip(data["episodes"], again["episodes"]):
+            np.testing.assert_array_equal(a["actions"], b["actions"])
+            np.testing.assert_array_equal(a["observations"]["observation"], b["observations"]["observation"])
+            np.testing.assert_array_equal(a["infos"]["success"], b["infos"]["success"])
+            self.assertEqual(a["seed"], b["seed"])
+        summary = json.loads(run_cli("inspect", out, "--json"))
+        self.assertEqual(summary["episodes"], 3)
+        with self.assertRaisesRegex(ValueError, "a dataset exists already"):
+            cfgail.write_dataset(out, data["episodes"], env="FetchPush")
+        broken = dict(data["episodes"][0], actions=data["episodes"][0]["actions"][:, :3])
+        with self.assertRaisesRegex(ValueError, r"episodes\[0\]\['actions'\]: expected shape \(n, 4\), got \(50, 3\)"):
+            cfgail.write_dataset(os.path.join(self.tmp, "broken"), [broken], env="FetchPush")
+        self.assertFalse(os.path.exists(os.path.join(self.tmp, "broken")))
+
+    def test_policy_acts_as_cfgail_eval(self):
+        run = os.path.join(self.tmp, "run")
+        run_cli("train", "--env", "FetchReach", "--method", "goalgail", "--epochs", "1", "--seed", "3",
+                "--quiet", "--run", run, "--set", "cycles=2", "--set", "updates_per_cycle=2",
+                "--set", "batch_size=16", "--set", "test_episodes=2", "--set", "num_demos=2",
+                "--set", "reward_samples=8")
+        result = json.loads(run_cli("eval", run, "--episodes", "3", "--rewards", "--json"))
+        with open(os.path.join(run, "eval_rewards.csv")) as f:
+            rows = list(csv.DictReader(f))
+        policy = cfgail.load_policy(run)
+        self.assertEqual((policy.env, policy.method, policy.epoch), ("FetchReach", "goalgail", 1))
+        env = cfgail.make("FetchReach")
+        successes = 0
+        for i in range(3):
+            obs, _ = env.reset(seed=cfgail.split_seed(EVAL_SEED, i))
+            policy.reset()
+            for t in range(env.max_episode_steps):
+                action = policy.act(obs)
+                row = rows[i * env.max_episode_steps + t]
+                # eval_rewards.csv keeps 6 significant digits
+                np.testing.assert_allclose(action, [float(row[f"a{k}"]) for k in range(4)],
+                                           rtol=1e-5, atol=1e-6, err_msg=f"episode {i} t={t}")
+                obs, _, _, _, info = env.step(action)
+            successes += info["is_success"]
+        self.assertEqual(successes / 3, result["success_rate"])
+        with self.assertRaisesRegex(ValueError, "in use by another process"):
+            cfgail.load_policy(run)  # the run's lock is held while `policy` lives
+        del policy
+        with self.assertRaisesRegex(ValueError, "not a cfgail run"):
+            cfgail.load_policy(self.tmp)
+
+    def test_bad_input_raises_value_error(self):
+        with self.assertRaisesRegex(ValueError, "FetchJump.*FetchReach"):
+            cfgail.make("FetchJump")
+        with self.assertRaisesRegex(ValueError, "FetchJump"):
+            cfgail.expert("FetchJump")
+        env = cfgail.make("FetchPush")
+        obs, _ = env.reset(seed=0)
+        with self.assertRaisesRegex(ValueError, r"action: expected shape \(4,\), got \(3,\)"):
+            env.step(np.zeros(3))
+        with self.assertRaisesRegex(ValueError, r"action: expected shape \(4,\), got \(2, 4\)"):
+            env.step(np.zeros((2, 4)))
+        with self.assertRaisesRegex(ValueError, r"action\[2\] is nan: expected finite values"):
+            env.step(np.array([0.0, 0.0, np.nan, 0.0]))
+        with self.assertRaisesRegex(ValueError, "action: expected an array of numbers"):
+            env.step("up")
+        with self.assertRaisesRegex(ValueError, r"seed: expected an integer from 0 to 2\*\*64 - 1"):
+            env.reset(seed=-1)
+        with self.assertRaisesRegex(ValueError, r"differ in shape"):
+            env.compute_reward(np.zeros((2, 3)), np.zeros((3, 3)), None)
+        with self.assertRaisesRegex(ValueError, r"obs\['observation'\]: expected shape \(25,\), got \(10,\)"):
+            cfgail.expert("FetchPush").act(dict(obs, observation=np.zeros(10)))
+        with self.assertRaisesRegex(ValueError, "missing key 'desired_goal'"):
+            cfgail.expert("FetchPush").act({"observation": obs["observation"],
+                                            "achieved_goal": obs["achieved_goal"]})
+        with self.assertRaisesRegex(ValueError, "missing"):
+            cfgail.read_dataset(os.path.join(self.tmp, "nothing"))
+        # the env is still usable after refused input
+        env.step(np.zeros(4))
+
+    def test_threads_step_their_own_envs(self):
+        # the GIL is released inside step: two threads stepping their own envs at once end where
+        # one alone does
+        def rollout(out):
+            env = cfgail.make("FetchPush")
+            obs, _ = env.reset(seed=4)
+            for _ in range(50):
+                obs, *_ = env.step(np.array([0.5, -0.5, 0.1, 0.0]))
+            out.append(obs["observation"])
+        alone, together = [], []
+        rollout(alone)
+        threads = [threading.Thread(target=rollout, args=(together,)) for _ in range(2)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+        for obs in together:
+            np.testing.assert_array_equal(obs, alone[0])
+
+
+if __name__ == "__main__":
+    BINARY = sys.argv.pop(1)
+    unittest.main()
