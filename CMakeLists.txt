@@ -26,9 +26,11 @@ set(CFGAIL_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with Debian's h5py and
 include(cmake/cfgail_helpers.cmake)
 include(CTest)
 
-# modules, in dependency order: core <- env <- expert; core <- data; core <- nn <- rl <- {gail, scm} <- train
+# modules, in dependency order: core <- env <- expert; core <- data; core <- nn <- rl <- {gail, scm} <- train;
+# env <- viz
 add_subdirectory(src/cfgail/core)
 add_subdirectory(src/cfgail/env)
+add_subdirectory(src/cfgail/viz)
 add_subdirectory(src/cfgail/expert)
 add_subdirectory(src/cfgail/data)
 add_subdirectory(src/cfgail/nn)
@@ -37,6 +39,7 @@ add_subdirectory(src/cfgail/gail)
 add_subdirectory(src/cfgail/scm)
 add_subdirectory(src/cfgail/train)
 add_subdirectory(apps/cfgail)
+add_subdirectory(python)
 add_subdirectory(bench)
 
 if(BUILD_TESTING)
