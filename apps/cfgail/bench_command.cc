@@ -82,14 +82,18 @@ void PrintUpdateTable(const Json& j) {
 
 void AddBenchCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand(
-      "bench", "Throughput: env steps/s vs raw mj_step (env), DDPG/GAIL/SCM updates/s (update)");
+      "bench",
+      "Throughput beside its limits: env steps/s vs raw mj_step (env); DDPG+HER updates/s vs its\n"
+      "matrix products, and every method's training cycle (float32 and bf16=true) split into its\n"
+      "phases, each beside the time of its matrix products alone (update)");
   auto what = std::make_shared<std::string>("all");
   auto json = std::make_shared<bool>(false);
   auto options = std::make_shared<bench::BenchOptions>();
   cmd->add_option("what", *what, "env | update | all")
       ->check(CLI::IsMember({"env", "update", "all"}))
       ->capture_default_str();
-  cmd->add_option("--seconds", options->seconds, "Measuring time per row and repeat")
+  cmd->add_option("--seconds", options->seconds,
+                  "Measuring time per row and repeat (a method's cycle row: this many cycles)")
       ->capture_default_str();
   cmd->add_option("--repeats", options->repeats, "Repeats per row (the median is reported)")
       ->capture_default_str();

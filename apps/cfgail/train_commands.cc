@@ -70,7 +70,9 @@ void AddTrainCommand(CLI::App& app, const std::string& command_line) {
   cmd->add_option("--num-demos", args->num_demos, "Demonstrations to record (default 10)");
   cmd->add_option("--config", args->config_file, "JSON file of config keys (see a run's config.json)");
   cmd->add_option("--set", args->overrides,
-                  "Override a config key, repeatable: --set scm.cf_sigma=0.1 --set ddpg.gamma=0.95");
+                  "Override a config key, repeatable: --set scm.cf_sigma=0.1 --set ddpg.gamma=0.95;\n"
+                  "--set bf16=true runs every network's hidden-layer products in bfloat16 (sets\n"
+                  "ddpg., discriminator. and scm.bf16_matmul; float32 weights, Adam, output layers)");
   cmd->add_option("--resume", args->resume, "Continue the run in this directory from its checkpoint");
   cmd->add_option("--stop-after", args->stop_after, "Stop after this many epochs of this call");
   cmd->add_flag("--quiet", args->quiet, "No progress line");
