@@ -56,9 +56,14 @@ def d_steps_measure(a, b):
 
 def verdict(test, sign):
     """Whether a test of a difference expected to have `sign` (+1: above 0, -1: below) shows it:
-    its confidence interval on the expected side of 0, on the other, or across it."""
+    its confidence interval on the expected side of 0, on the other, or across it; for sign 0
+    (no difference expected) whether one showed."""
     if test is None:
         return "too few runs"
+    if sign == 0:
+        if test.low > 0 or test.high < 0:
+            return "differs"
+        return f"no difference shown ({POWER:.0%} power only for {test.detectable:.3f} or more)"
     if (test.low > 0 if sign > 0 else test.high < 0):
         return "holds"
     if (test.high < 0 if sign > 0 else test.low > 0):

@@ -32,10 +32,17 @@ def read_config(run):
         return json.load(f)
 
 
+# config keys that cfgail gained after runs were committed, with the value the older runs,
+# which lack them, ran with
+ADDED_KEYS = {"ddpg.bf16_matmul": "false", "discriminator.bf16_matmul": "false",
+              "scm.bf16_matmul": "false"}
+
+
 def flat_config(config, prefix=""):
     """A nested config as {dotted key: value in JSON} ('ddpg.bf16_matmul': 'false'); scm.cf_*,
-    where newer runs keep the counterfactual keys, reads as the top-level cf_* of older ones."""
-    flat = {}
+    where newer runs keep the counterfactual keys, reads as the top-level cf_* of older ones, and
+    a key of ADDED_KEYS that a run lacks holds the value it ran with."""
+    flat = dict(ADDED_KEYS) if not prefix else {}
     for key, value in config.items():
         dotted = prefix + key
         if isinstance(value, dict):
