@@ -117,6 +117,10 @@ run cf-goalgail/push-sigma0.1-s0 cf-goalgail 10 0 0.5 0.50 '"cf_source": "policy
 run cf-goalgail/push-sigma0.1-s1 cf-goalgail 10 1 0.5 0.50 '"scm": {"cf_source": "policy", "cf_sigma": 0.1}'
 run cf-goalgail/push-source-expert-s0 cf-goalgail 10 0 0.9 0.90 '"scm": {"cf_source": "expert", "cf_sigma": 0.05}'
 run cf-goalgail/push-source-expert-s1 cf-goalgail 10 1 0.8 0.80 '"scm": {"cf_source": "expert", "cf_sigma": 0.05}'
+# bf16=true runs of goalgail (evaluated 0.45 twice against float32's 0.40 and 0.50 of the same
+# seeds: paired differences +0.05 and -0.05)
+bf16='"cf_source": "policy", "cf_sigma": 0.05, "ddpg": {"bf16_matmul": true}, "discriminator": {"bf16_matmul": true}, "scm": {"bf16_matmul": true}'
+run goalgail/push-bf16-s0 goalgail 10 0 0.5 0.45 "$bf16"; run goalgail/push-bf16-s1 goalgail 10 1 0.5 0.45 "$bf16"
 run her/push-s0 her 10 0 0.2 0.10
 run goalgail/push-d5-s0 goalgail 5 0 0.3 0.30
 run cf-goalgail/push-d5-s0 cf-goalgail 5 0 0.5 0.50
@@ -165,6 +169,11 @@ grep -q "| cf-goalgail cf_sigma=0.1 | 2 |" "$summary"
 grep -q "| cf-goalgail cf_source=expert | 2 |" "$summary"
 grep -q "| goalgail epochs=4 | 2 | 4 |" "$summary"
 grep -q "| her | 1 | 2 | 0.20 | 0.15 |" "$summary"
+# bf16 against float32, paired by seed: mean difference 0, sample std 0.0707, se 0.05, so the
+# interval is +- 12.706 x 0.05 = 0.635
+grep -q "^### FetchPush: bf16 against float32" "$summary"
+grep -q "| 10 demos: bf16 learns as float32 does: final success | evaluated success (100 episodes) | goalgail bf16: 0.450 +- 0.000 (2) | goalgail float32: 0.450 +- 0.071 (2) | +0.000 \[-0.635, +0.635\] (paired, 2 seeds) | 1.000 | .* | no difference shown" "$summary"
+grep -q "| 10 demos: bf16 trains faster .* | wall minutes at epoch 2 | goalgail bf16: 2.000 +- 0.000 (2) |" "$summary"
 # the claims, paired by seed: cf-goalgail's evaluations 0.7 and 0.8 against goalgail's 0.4 and
 # 0.5 differ by 0.3 in both seeds (a pairing across seeds would not), so p 0 and the interval
 # one point; D on expert samples at the last epoch 0.6 against 0.85
