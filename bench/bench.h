@@ -2,12 +2,20 @@
 // run. Every function returns a JSON object and prints nothing; the CLI prints the table.
 #pragma once
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
 #include "cfgail/core/json.h"
 
 namespace cfgail::bench {
+
+// The median of `values` (the mean of the middle two for an even count); every bench reports it.
+inline double Median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
 
 struct BenchOptions {
   double seconds = 2.0;  // measuring time per row (each row repeats and reports the median)

@@ -26,12 +26,6 @@ using Clock = std::chrono::steady_clock;
 constexpr train::AgentDims kPushDims{25, 3, 4};
 constexpr int kDefaultCycles = 50;  // cycles per epoch of the default config
 
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 bool IsEpochPhase(const std::string& phase) { return phase.rfind("epoch/", 0) == 0; }
 
 // a temporary run directory, removed with this object

@@ -22,12 +22,6 @@ double Seconds(Clock::time_point from) {
   return std::chrono::duration<double>(Clock::now() - from).count();
 }
 
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 // One measurement: env steps/s over whole episodes (at least one) for `seconds`, and the raw
 // limit from the state each step started from, timed right after that step so that both see
 // the same load of the machine.

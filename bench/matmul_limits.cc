@@ -1,5 +1,7 @@
 #include "bench/matmul_limits.h"
 
+#include "bench/bench.h"
+
 #include <torch/torch.h>
 
 #include <algorithm>
@@ -86,8 +88,7 @@ double ProductTimer::ShapeSeconds(const Product& p) {
     } while (elapsed < min_seconds_);
     per_call.push_back(elapsed / calls);
   }
-  std::sort(per_call.begin(), per_call.end());
-  return cache_[key] = per_call[per_call.size() / 2];
+  return cache_[key] = Median(per_call);
 }
 
 double ProductTimer::Seconds(const std::vector<Product>& products) {

@@ -30,12 +30,6 @@ using Clock = std::chrono::steady_clock;
 constexpr int kObs = 25, kGoal = 3, kAction = 4, kHorizon = 50, kBatch = 256;
 constexpr int kUpdatesPerTargets = 40;
 
-double Median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const size_t n = values.size();
-  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
-
 // Times named phases of a repeated unit of work: Time(name, f) runs f and adds its duration to
 // the phase; EndRound(units) closes a repeat. Results are per unit, median over repeats, in ms.
 class PhaseTimer {
