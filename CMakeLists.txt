@@ -21,6 +21,7 @@ find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(MPI REQUIRED COMPONENTS C)  # data-parallel training (mpirun -np N cfgail train)
 set(CFGAIL_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with Debian's h5py and matplotlib")
 
 include(cmake/cfgail_helpers.cmake)

@@ -2,7 +2,7 @@
 """Runs every training run of a figure config, `jobs` processes at a time, resumably.
 
     sweep.py experiments/fig4.json [more configs...] [--jobs 2] [--cfgail build/apps/cfgail/cfgail]
-             [--results results] [--max-runs N] [--dry-run | --status]
+             [--ranks R] [--results results] [--max-runs N] [--dry-run | --status]
 
 A config lists "tasks", "methods", "num_demos" (counts), "seeds", "epochs", an optional "set"
 ({key: value} passed as --set key=value to every run), optional "variants" ({name: {key: value}}:
@@ -16,6 +16,9 @@ counts as finished too, so a fresh clone, which has no runs/, goes on where the 
 stop; unless its run.json names a "-dirty" commit (trained from an uncommitted tree): such a run
 is trained again. Configs may share a root (Fig. 7's 10-demo runs are Fig. 4's); one sweep runs in a root at
 a time.
+With --ranks R > 1 each run trains on R MPI ranks (`mpirun -np R cfgail train`, R x the episodes
+and batches per cycle, as baselines HER's workers) in <run dir>-ranks<R>: a machine of many cores
+runs fewer, faster runs (jobs x R processes in all).
 Several configs make one queue, in the order given (a run dir two configs name runs once, as the
 first names it), so a core that the first config's last runs leave free starts the next's.
 """
@@ -25,6 +28,7 @@ import fcntl
 import itertools
 import json
 import os
+import shlex
 import shutil
 import subprocess
 import sys
@@ -129,7 +133,7 @@ def training_jobs(cfg, args, queued):
     jobs = []
     for seed, task, count, method, variant in itertools.product(
             cfg["seeds"], cfg["tasks"], cfg["num_demos"], cfg["methods"], cfg["variants"]):
-        suffix = f"-{variant}" if variant else ""
+        suffix = (f"-{variant}" if variant else "") + (f"-ranks{args.ranks}" if args.ranks > 1 else "")
         run_dir = os.path.join(root, f"{task}-{method}-{count}demos-s{seed}{suffix}")
         if run_dir in queued:
             continue
@@ -143,11 +147,12 @@ def training_jobs(cfg, args, queued):
                 say(f"done     {run_dir} (collected in {collected})")
                 continue
             say(f"retrain  {run_dir} ({collected} trained from an uncommitted tree)")
+        launch = shlex.split(args.mpirun) + ["-np", str(args.ranks)] if args.ranks > 1 else []
         if os.path.exists(os.path.join(run_dir, "config.json")):
-            cmd = [args.cfgail, "train", "--resume", run_dir]
+            cmd = launch + [args.cfgail, "train", "--resume", run_dir]
         else:
             demos = os.path.join(root, "demos", f"{task}-{count}-s{seed}")
-            cmd = [args.cfgail, "train", "--env", task, "--method", method, "--seed", str(seed),
+            cmd = launch + [args.cfgail, "train", "--env", task, "--method", method, "--seed", str(seed),
                    "--epochs", str(epochs), "--demos", demos, "--run", run_dir] + overrides \
                 + as_flags(cfg["variants"][variant])
         jobs.append((cmd, run_dir, epochs))
@@ -193,6 +198,11 @@ def main():
                         help="figure config JSON; several make one queue, in order")
     parser.add_argument("--jobs", type=int, default=2, help="training processes at once")
     parser.add_argument("--cfgail", default="build/apps/cfgail/cfgail", help="the cfgail binary")
+    parser.add_argument("--ranks", type=int, default=1,
+                        help="MPI ranks per run (> 1: mpirun -np RANKS, run dirs end in -ranksRANKS)")
+    parser.add_argument("--mpirun", default="mpirun",
+                        help="the MPI launcher with its options, e.g. 'mpirun --hostfile hosts' "
+                             "(as root OpenMPI also wants --allow-run-as-root)")
     parser.add_argument("--results", default="results",
                         help="collected results; a run with all its epochs there counts as finished")
     parser.add_argument("--max-runs", type=int, metavar="N",
@@ -205,6 +215,8 @@ def main():
     configs = [load_config(path) for path in args.configs]
     if args.jobs < 1:
         sys.exit("sweep: --jobs must be positive")
+    if args.ranks < 1:
+        sys.exit("sweep: --ranks must be positive")
     if args.max_runs is not None and args.max_runs < 1:
         sys.exit("sweep: --max-runs must be positive")
     if args.status:

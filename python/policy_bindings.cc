@@ -1,6 +1,6 @@
 // python: load_policy(run_dir), a trained run's checkpointed deterministic policy (what `cfgail
 // eval` runs), with act(obs) -> action [4], the GIL released during inference. The run is opened
-// as `cfgail eval` opens it (train::Trainer::Resume): its lock is held while the policy lives.
+// as `cfgail eval` opens it (train::Trainer::Open): its lock is held while the policy lives.
 #include <pybind11/stl.h>
 
 #include "cfgail/env/goal_env.h"
@@ -20,7 +20,7 @@ PyPolicy Load(const std::string& run_dir) {
   PyPolicy p;
   {
     py::gil_scoped_release free;
-    p.run = train::Trainer::Resume(run_dir);
+    p.run = train::Trainer::Open(run_dir);
   }
   const std::unique_ptr<env::GoalEnv> env = env::MakeEnv(p.run->Config().env);
   p.obs_dim = env->ObsDim();

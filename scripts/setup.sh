@@ -14,6 +14,7 @@ packages=(
   libegl-dev libegl-mesa0 libgl1-mesa-dri  # offscreen rendering: headless EGL, Mesa's llvmpipe
   libavcodec-dev libavformat-dev libswscale-dev  # MP4 videos (H.264 by libx264)
   pybind11-dev python3-dev            # the Python module
+  libopenmpi-dev openmpi-bin          # data-parallel training over MPI (mpirun -np N cfgail train)
   python3 python3-h5py python3-numpy python3-matplotlib  # dataset interop test, figures
 )
 

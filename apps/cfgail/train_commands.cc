@@ -7,6 +7,7 @@
 #include "cfgail/core/error.h"
 #include "cfgail/core/json.h"
 #include "cfgail/train/config.h"
+#include "cfgail/train/mpi_world.h"
 #include "cfgail/train/run_analysis.h"
 #include "cfgail/train/trainer.h"
 #include "commands.h"
@@ -51,7 +52,10 @@ void AddTrainCommand(CLI::App& app, const std::string& command_line) {
   auto* cmd = app.add_subcommand(
       "train",
       "Train a policy (her | goalgail | cf-goalgail) into a run directory, or --resume one.\n"
-      "With no arguments: cf-goalgail on FetchPush from 10 recorded expert demos, 50 epochs.");
+      "With no arguments: cf-goalgail on FetchPush from 10 recorded expert demos, 50 epochs.\n"
+      "Under `mpirun -np N` one run trains on N ranks (data parallel, as baselines HER): each rank\n"
+      "rolls out its own episodes_per_cycle episodes and updates on its own batches, gradients and\n"
+      "normaliser statistics averaged over the ranks; rank 0 writes the run directory.");
   auto args = std::make_shared<TrainArgs>();
   cmd->add_option("--env", args->env, "Task: FetchReach, FetchPush, FetchPickAndPlace, FetchSlide")
       ->capture_default_str();
@@ -77,6 +81,10 @@ void AddTrainCommand(CLI::App& app, const std::string& command_line) {
   cmd->add_option("--stop-after", args->stop_after, "Stop after this many epochs of this call");
   cmd->add_flag("--quiet", args->quiet, "No progress line");
   cmd->callback([args, cmd, command_line] {
+    // under mpirun: one run over all ranks, rank 0 writing the run directory and the output
+    const std::unique_ptr<train::MpiWorld> mpi = train::MpiWorld::JoinIfLaunched();
+    Collective* world = mpi ? mpi->ForTraining() : nullptr;
+    const bool rank0 = RankOf(world) == 0;
     std::unique_ptr<train::Trainer> trainer;
     std::filesystem::path run_dir;
     if (!args->resume.empty()) {
@@ -89,22 +97,28 @@ void AddTrainCommand(CLI::App& app, const std::string& command_line) {
         }
       }
       run_dir = args->resume;
-      trainer = train::Trainer::Resume(run_dir, cmd->count("--epochs") ? args->epochs : 0);
+      trainer = train::Trainer::Resume(run_dir, cmd->count("--epochs") ? args->epochs : 0, world);
       const std::string warning = trainer->RecordResume(command_line);
       if (!warning.empty()) std::fprintf(stderr, "cfgail train: warning: %s\n", warning.c_str());
-      std::fprintf(stderr, "resuming %s at epoch %d of %d\n", run_dir.c_str(),
-                   trainer->EpochsDone(), trainer->Config().epochs);
+      if (rank0) {
+        std::fprintf(stderr, "resuming %s at epoch %d of %d\n", run_dir.c_str(),
+                     trainer->EpochsDone(), trainer->Config().epochs);
+      }
     } else {
       const train::TrainConfig config = ResolveConfig(*args, *cmd);
       run_dir = args->run.empty() ? std::filesystem::path("runs") /
                                         (config.env + "-" + train::MethodName(config.method) + "-s" +
                                          std::to_string(config.seed))
                                   : std::filesystem::path(args->run);
-      trainer = train::Trainer::Create(config, run_dir, command_line);
+      trainer = train::Trainer::Create(config, run_dir, command_line, world);
       // the hyperparameters as a table at start
-      std::fprintf(stderr, "run %s\n%s\n", run_dir.c_str(), config.ToJson().dump(2).c_str());
+      if (rank0) {
+        std::fprintf(stderr, "run %s\n%s\n", run_dir.c_str(),
+                     trainer->Config().ToJson().dump(2).c_str());
+      }
     }
     trainer->Train(args->stop_after, args->quiet);
+    if (!rank0) return;
     // figures are drawn by experiments/ (plot_curves.py, figures.py), not by the trainer
     std::printf("run directory: %s\nprogress:      %s\nepochs done:   %d/%d\n"
                 "test success:  %.2f (last epoch)\n",

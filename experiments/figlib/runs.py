@@ -34,7 +34,7 @@ def read_config(run):
 
 # config keys that cfgail gained after runs were committed, with the value the older runs,
 # which lack them, ran with
-ADDED_KEYS = {"ddpg.bf16_matmul": "false", "discriminator.bf16_matmul": "false",
+ADDED_KEYS = {"ranks": "1", "ddpg.bf16_matmul": "false", "discriminator.bf16_matmul": "false",
               "scm.bf16_matmul": "false"}
 
 

@@ -15,3 +15,9 @@ set_tests_properties(BadInputsTest.OneClearLineAndNothingTouched PROPERTIES LABE
 add_test(NAME KillResumeTest.KilledRunsContinueExactly
          COMMAND ${CFGAIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume_test.py $<TARGET_FILE:cfgail>)
 set_tests_properties(KillResumeTest.KilledRunsContinueExactly PROPERTIES LABELS unit TIMEOUT 600)
+add_test(NAME MpiTrainTest.TwoRanksLearnResumeAndSurviveAKill
+         COMMAND ${CFGAIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_train_test.py
+                 ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:cfgail>)
+set_tests_properties(MpiTrainTest.TwoRanksLearnResumeAndSurviveAKill PROPERTIES LABELS learning
+                     TIMEOUT 900
+                     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")

@@ -68,6 +68,11 @@ json.dump(cfg, open("later.json", "w"))'
 [ "$(grep -c "^$cfgail train " first-only.txt)" -eq 1 ] &&
   grep -q "^$cfgail train .* --run runs/tiny/FetchReach-goalgail-2demos-s2 " first-only.txt ||
   { echo "--max-runs 1:"; cat first-only.txt; exit 1; }
+# --ranks 2 launches each run on 2 MPI ranks, in run dirs of their own
+"$python" "$src/experiments/sweep.py" later.json --cfgail "$cfgail" --ranks 2 \
+  --mpirun "mpirun --oversubscribe" --max-runs 1 --dry-run > ranks.txt
+grep -q "^mpirun --oversubscribe -np 2 $cfgail train .* --run runs/tiny/FetchReach-goalgail-2demos-s2-ranks2 " ranks.txt ||
+  { echo "--ranks 2:"; cat ranks.txt; exit 1; }
 # a cfgail binary that is not there is a clear error, before anything starts
 if "$python" "$src/experiments/sweep.py" "$src/experiments/tiny_sweep.json" --cfgail ./no-cfgail \
     > missing.txt 2>&1 || ! grep -q "^sweep: --cfgail ./no-cfgail: not an executable file" missing.txt; then
@@ -83,4 +88,4 @@ sys.exit(0 if r.returncode != 0 and "another sweep is running" in r.stderr else 
 echo "sweep: 4 runs (2 methods x 2 variants), demos shared, variant keys set, finished runs skipped;"
 echo "       two configs as one queue (the shared run once, the new one run); --status counts them;"
 echo "       a run collected into results/ counts as finished unless it trained from an uncommitted"
-echo "       tree; --max-runs stops the queue early"
+echo "       tree; --max-runs stops the queue early; --ranks 2 launches runs under mpirun -np 2"

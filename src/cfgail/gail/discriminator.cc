@@ -7,6 +7,7 @@
 #include "cfgail/core/error.h"
 #include "cfgail/core/phase_times.h"
 #include "cfgail/nn/archive.h"
+#include "cfgail/nn/data_parallel.h"
 #include "cfgail/nn/mlp.h"
 
 namespace cfgail::gail {
@@ -52,13 +53,19 @@ struct Discriminator::Impl {
   bool bf16;  // hidden-layer products in bfloat16
   torch::nn::Sequential net;
   torch::optim::Adam optimiser;
+  std::vector<torch::Tensor> params;  // the network's parameters' handles, listed once
+  Collective* world;  // the ranks whose gradients each step averages (null: one process)
 
-  Impl(int in, const DiscriminatorConfig& config)
+  Impl(int in, const DiscriminatorConfig& config, Collective* world_in)
       : in_dim(in),
         hidden(config.hidden),
         bf16(config.bf16_matmul),
         net(nn::MakeMlp(in, config.hidden, 1, nn::Activation::kRelu)),
-        optimiser(net->parameters(), torch::optim::AdamOptions(config.lr)) {}
+        optimiser(net->parameters(), torch::optim::AdamOptions(config.lr)),
+        params(net->parameters()),
+        world(world_in) {
+    nn::BroadcastFromRank0(params, world);  // every rank starts from rank 0's weights
+  }
 
   // x [B, in_dim] checked, -> logits [B, 1]
   torch::Tensor Forward(const torch::Tensor& x) {
@@ -73,10 +80,11 @@ struct Discriminator::Impl {
   }
 };
 
-Discriminator::Discriminator(int in_dim, const DiscriminatorConfig& config) : config_(config) {
+Discriminator::Discriminator(int in_dim, const DiscriminatorConfig& config, Collective* world)
+    : config_(config) {
   config_.Validate();
   if (in_dim <= 0) throw Error("Discriminator: in_dim must be > 0, got " + std::to_string(in_dim));
-  impl_ = std::make_shared<Impl>(in_dim, config_);
+  impl_ = std::make_shared<Impl>(in_dim, config_, world);
 }
 
 // [B, in_dim] -> [B, 1]
@@ -121,6 +129,7 @@ DiscriminatorMetrics Discriminator::Update(const torch::Tensor& expert_in,
     impl_->optimiser.zero_grad();
     loss.backward();
   }
+  nn::AverageGradients(impl_->params, impl_->world);
   {
     ScopedPhase phase("d/adam");
     impl_->optimiser.step();
@@ -138,6 +147,8 @@ DiscriminatorMetrics Discriminator::Update(const torch::Tensor& expert_in,
   metrics.d_policy = d_policy.mean().item<double>();
   return metrics;
 }
+
+std::vector<torch::Tensor> Discriminator::Parameters() const { return impl_->net->parameters(); }
 
 void Discriminator::Save(const std::string& path) const {
   // network and optimiser in one archive

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "cfgail/core/collective.h"
 #include "cfgail/core/config_fields.h"
 #include "cfgail/core/json.h"
 #include "cfgail/gail/losses.h"
@@ -54,7 +55,9 @@ struct DiscriminatorMetrics {
 
 class Discriminator {
  public:
-  Discriminator(int in_dim, const DiscriminatorConfig& config);
+  // With a `world` of several ranks (core/collective.h) D starts from rank 0's initial weights
+  // and every step averages its gradients over the ranks first.
+  Discriminator(int in_dim, const DiscriminatorConfig& config, Collective* world = nullptr);
 
   // logits [B, in_dim] -> [B, 1] (with gradient)
   torch::Tensor Logits(const torch::Tensor& x);
@@ -70,6 +73,8 @@ class Discriminator {
   void Save(const std::string& path) const;
   void Load(const std::string& path);
   const DiscriminatorConfig& Config() const { return config_; }
+  // the network's parameters
+  std::vector<torch::Tensor> Parameters() const;
 
  private:
   struct Impl;

@@ -20,9 +20,10 @@ std::vector<double> ReadArray(const Json& state, const std::string& key, int dim
 
 }  // namespace
 
-Normaliser::Normaliser(int dim, NormaliserConfig config)
+Normaliser::Normaliser(int dim, NormaliserConfig config, Collective* world)
     : dim_(dim),
       config_(config),
+      world_(world),
       sum_(dim, 0.0),
       sumsq_(dim, 0.0),
       mean_(dim, 0.0),
@@ -31,17 +32,31 @@ Normaliser::Normaliser(int dim, NormaliserConfig config)
   if (!(config.eps > 0.0)) throw Error("Normaliser: eps must be positive");
 }
 
-void Normaliser::Update(const float* data, int n) {
-  // accumulate clipped values in double
+void Normaliser::Accumulate(const float* data, int n, double* sum, double* sumsq) const {
   for (int i = 0; i < n; ++i) {
     const float* row = data + static_cast<long>(i) * dim_;
     for (int d = 0; d < dim_; ++d) {
       const double x = std::clamp(static_cast<double>(row[d]), -config_.clip_raw, config_.clip_raw);
-      sum_[d] += x;
-      sumsq_[d] += x * x;
+      sum[d] += x;
+      sumsq[d] += x * x;
     }
   }
-  count_ += n;
+}
+
+void Normaliser::Update(const float* data, int n) {
+  if (SizeOf(world_) == 1) {
+    // one process: the clipped values straight into the running sums (in double)
+    Accumulate(data, n, sum_.data(), sumsq_.data());
+    count_ += n;
+  } else {
+    // several ranks: this rank's sums [sum dim | sumsq dim | count], summed over the ranks, added
+    std::vector<double> delta(2 * dim_ + 1, 0.0);
+    Accumulate(data, n, delta.data(), delta.data() + dim_);
+    delta[2 * dim_] = n;
+    world_->Sum(delta.data(), static_cast<long>(delta.size()));
+    for (int d = 0; d < dim_; ++d) sum_[d] += delta[d], sumsq_[d] += delta[dim_ + d];
+    count_ += delta[2 * dim_];
+  }
   RecomputeStats();
 }
 

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "cfgail/core/collective.h"
 #include "cfgail/core/config_fields.h"
 #include "cfgail/core/json.h"
 
@@ -23,9 +24,11 @@ struct NormaliserConfig {
 
 // Running mean/std over every value ever added, per dimension (sums kept in double).
 // normalise(x) = clip((clip(x, +-clip_raw) - mean) / max(std, eps), +-clip_range)
+// With a `world` of several ranks, every Update is collective: the rows of all ranks are added
+// (as baselines' MPI normaliser), so every rank holds the statistics of the union.
 class Normaliser {
  public:
-  Normaliser(int dim, NormaliserConfig config = {});
+  Normaliser(int dim, NormaliserConfig config = {}, Collective* world = nullptr);
 
   int Dim() const { return dim_; }
   // Adds n rows of `data` [n, dim] to the running sums (values clipped to +-clip_raw first) and
@@ -43,10 +46,13 @@ class Normaliser {
   void SetState(const Json& state);
 
  private:
+  // adds the clipped values of data [n, dim] to sum [dim] and sumsq [dim]
+  void Accumulate(const float* data, int n, double* sum, double* sumsq) const;
   void RecomputeStats();
 
   int dim_;
   NormaliserConfig config_;
+  Collective* world_;
   std::vector<double> sum_, sumsq_, mean_, std_;
   double count_ = 0.0;
 };

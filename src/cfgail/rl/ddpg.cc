@@ -6,6 +6,7 @@
 #include "cfgail/core/error.h"
 #include "cfgail/core/phase_times.h"
 #include "cfgail/nn/archive.h"
+#include "cfgail/nn/data_parallel.h"
 #include "cfgail/nn/mlp.h"
 
 namespace cfgail::rl {
@@ -51,7 +52,7 @@ DdpgConfig DdpgConfig::FromJson(const Json& j) {
 
 // networks, their targets, optimisers and the ActOne weight cache
 struct Ddpg::Impl {
-  Impl(int actor_in, int critic_in, int action, const DdpgConfig& config)
+  Impl(int actor_in, int critic_in, int action, const DdpgConfig& config, Collective* world_in)
       : actor_in_dim(actor_in),
         critic_in_dim(critic_in),
         action_dim(action),
@@ -61,14 +62,19 @@ struct Ddpg::Impl {
         actor_target(nn::MakeMlp(actor_in, config.hidden, action)),
         critic_target(nn::MakeMlp(critic_in + action, config.hidden, 1)),
         actor_opt(actor->parameters(), torch::optim::AdamOptions(config.actor_lr)),
-        critic_opt(critic->parameters(), torch::optim::AdamOptions(config.critic_lr)) {
+        critic_opt(critic->parameters(), torch::optim::AdamOptions(config.critic_lr)),
+        world(world_in) {
     actor->push_back(torch::nn::Tanh());
     actor_target->push_back(torch::nn::Tanh());
+    // every rank starts from rank 0's weights; the targets copy them
+    nn::BroadcastFromRank0(actor->parameters(), world);
+    nn::BroadcastFromRank0(critic->parameters(), world);
     nn::CopyParameters(*actor, *actor_target);
     nn::CopyParameters(*critic, *critic_target);
     for (auto& p : actor_target->parameters()) p.set_requires_grad(false);
     for (auto& p : critic_target->parameters()) p.set_requires_grad(false);
     actor_params = actor->parameters();
+    critic_params = critic->parameters();
   }
 
   // the forward of `net` used by the updates: float32, or bfloat16 hidden matmuls
@@ -86,18 +92,20 @@ struct Ddpg::Impl {
   bool bf16;
   torch::nn::Sequential actor, critic, actor_target, critic_target;
   torch::optim::Adam actor_opt, critic_opt;
-  std::vector<torch::Tensor> actor_params;  // handles of actor's parameters, listed once
+  Collective* world;  // the ranks whose gradients each step averages (null: one process)
+  std::vector<torch::Tensor> actor_params, critic_params;  // their parameters' handles, listed once
   nn::FastMlp act_one;
   int64_t act_one_version = -1;  // sum of the actor parameters' versions when act_one was read
 };
 
-Ddpg::Ddpg(int actor_in_dim, int critic_in_dim, int action_dim, const DdpgConfig& config)
+Ddpg::Ddpg(int actor_in_dim, int critic_in_dim, int action_dim, const DdpgConfig& config,
+           Collective* world)
     : config_(config) {
   config.Validate();
   if (actor_in_dim <= 0 || critic_in_dim <= 0 || action_dim <= 0) {
     throw Error("Ddpg: input and action dimensions must be positive");
   }
-  impl_ = std::make_shared<Impl>(actor_in_dim, critic_in_dim, action_dim, config);
+  impl_ = std::make_shared<Impl>(actor_in_dim, critic_in_dim, action_dim, config, world);
 }
 
 torch::Tensor Ddpg::Act(const torch::Tensor& actor_in) {
@@ -157,6 +165,7 @@ void Ddpg::StepActor(const DdpgBatch& batch, DdpgMetrics& metrics) {
   }
   auto grads = torch::autograd::grad({actor_loss}, m.actor_params);
   for (size_t i = 0; i < grads.size(); ++i) m.actor_params[i].mutable_grad() = grads[i];
+  nn::AverageGradients(m.actor_params, m.world);
   {
     ScopedPhase adam("ddpg/adam");
     m.actor_opt.step();
@@ -173,6 +182,7 @@ void Ddpg::StepCritic(const DdpgBatch& batch, DdpgMetrics& metrics) {
   const auto critic_loss = torch::mse_loss(q, target);
   m.critic_opt.zero_grad();
   critic_loss.backward();
+  nn::AverageGradients(m.critic_params, m.world);
   {
     ScopedPhase adam("ddpg/adam");
     m.critic_opt.step();
@@ -191,6 +201,14 @@ torch::nn::Sequential Ddpg::Actor() const { return impl_->actor; }
 torch::nn::Sequential Ddpg::Critic() const { return impl_->critic; }
 torch::nn::Sequential Ddpg::ActorTarget() const { return impl_->actor_target; }
 torch::nn::Sequential Ddpg::CriticTarget() const { return impl_->critic_target; }
+
+std::vector<torch::Tensor> Ddpg::Parameters() const {
+  std::vector<torch::Tensor> all;
+  for (const auto& net : {impl_->actor, impl_->critic, impl_->actor_target, impl_->critic_target}) {
+    for (const torch::Tensor& p : net->parameters()) all.push_back(p);
+  }
+  return all;
+}
 
 namespace {
 
@@ -231,8 +249,9 @@ void Ddpg::Load(const std::string& path) {
     auto generator = at::detail::getDefaultCPUGenerator();
     const auto state = generator.get_state();
     fresh = std::make_shared<Impl>(impl_->actor_in_dim, impl_->critic_in_dim, impl_->action_dim,
-                                   config_);
+                                   config_, nullptr);
     generator.set_state(state);
+    fresh->world = impl_->world;  // no broadcast: the loaded weights replace these
   }
   nn::LoadArchive(path, "ddpg", Signature(*fresh), [&](torch::serialize::InputArchive& archive) {
     torch::Tensor dims;

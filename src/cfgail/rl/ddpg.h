@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "cfgail/core/collective.h"
 #include "cfgail/core/config_fields.h"
 #include "cfgail/core/json.h"
 #include "cfgail/nn/normaliser.h"
@@ -70,7 +71,10 @@ struct DdpgMetrics {
 
 class Ddpg {
  public:
-  Ddpg(int actor_in_dim, int critic_in_dim, int action_dim, const DdpgConfig& config);
+  // With a `world` of several ranks (core/collective.h) the actor and critic start from rank 0's
+  // initial weights and every step averages their gradients over the ranks first.
+  Ddpg(int actor_in_dim, int critic_in_dim, int action_dim, const DdpgConfig& config,
+       Collective* world = nullptr);
 
   // Deterministic policy, no gradient: [B, actor_in_dim] -> [B, action_dim] in [-1, 1].
   torch::Tensor Act(const torch::Tensor& actor_in);
@@ -104,6 +108,8 @@ class Ddpg {
   torch::nn::Sequential Critic() const;
   torch::nn::Sequential ActorTarget() const;
   torch::nn::Sequential CriticTarget() const;
+  // every parameter of the four networks, in a fixed order
+  std::vector<torch::Tensor> Parameters() const;
 
  // the networks, targets and optimisers (defined in ddpg.cc)
   struct Impl;

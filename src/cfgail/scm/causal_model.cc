@@ -8,6 +8,7 @@
 #include "cfgail/core/error.h"
 #include "cfgail/core/phase_times.h"
 #include "cfgail/nn/archive.h"
+#include "cfgail/nn/data_parallel.h"
 #include "cfgail/scm/vae.h"
 
 namespace cfgail::scm {
@@ -56,8 +57,10 @@ struct CausalModel::Impl {
   torch::optim::Adam u_optimiser, m_optimiser;
   torch::Tensor mu_u_star;  // [u_dim] float64, running mean of e_u
   int64_t mu_u_count = 0;   // rows behind mu_u_star
+  std::vector<torch::Tensor> u_params, m_params;  // the VAEs' parameters' handles, listed once
+  Collective* world;        // the ranks whose gradients each step averages (null: one process)
 
-  Impl(int s, int g, int a, const ScmConfig& config)
+  Impl(int s, int g, int a, const ScmConfig& config, Collective* world_in)
       : s_dim(s),
         g_dim(g),
         a_dim(a),
@@ -65,7 +68,14 @@ struct CausalModel::Impl {
         m_vae(s + g + config.u_dim, config.m_dim, config.hidden, config.bf16_matmul),
         u_optimiser(u_vae->parameters(), torch::optim::AdamOptions(config.lr)),
         m_optimiser(m_vae->parameters(), torch::optim::AdamOptions(config.lr)),
-        mu_u_star(torch::zeros({config.u_dim}, torch::kFloat64)) {}
+        mu_u_star(torch::zeros({config.u_dim}, torch::kFloat64)),
+        u_params(u_vae->parameters()),
+        m_params(m_vae->parameters()),
+        world(world_in) {
+    // every rank starts from rank 0's weights
+    nn::BroadcastFromRank0(u_params, world);
+    nn::BroadcastFromRank0(m_params, world);
+  }
 
   // s [B, s_dim], g [B, g_dim], third [B, third_dim] -> [B, s_dim + g_dim + third_dim]
   torch::Tensor Join(const torch::Tensor& s, const torch::Tensor& g, const torch::Tensor& third,
@@ -89,14 +99,15 @@ struct CausalModel::Impl {
   }
 };
 
-CausalModel::CausalModel(int s_dim, int g_dim, int a_dim, const ScmConfig& config)
+CausalModel::CausalModel(int s_dim, int g_dim, int a_dim, const ScmConfig& config,
+                         Collective* world)
     : config_(config) {
   config_.Validate();
   if (s_dim <= 0 || g_dim <= 0 || a_dim <= 0) {
     throw Error("CausalModel: dimensions must be > 0, got s " + std::to_string(s_dim) + ", g " +
                 std::to_string(g_dim) + ", a " + std::to_string(a_dim));
   }
-  impl_ = std::make_shared<Impl>(s_dim, g_dim, a_dim, config_);
+  impl_ = std::make_shared<Impl>(s_dim, g_dim, a_dim, config_, world);
 }
 
 // s [B, s_dim], g [B, g_dim], a [B, a_dim]
@@ -124,6 +135,7 @@ std::pair<ScmMetrics, torch::Tensor> CausalModel::Step(const torch::Tensor& s,
   const VaeLoss u_loss = impl.u_vae->Loss(sga, config_.kl_weight);
   impl.u_optimiser.zero_grad();
   u_loss.total.backward();
+  nn::AverageGradients(impl.u_params, impl.world);
   {
     ScopedPhase adam("scm/adam");
     impl.u_optimiser.step();
@@ -144,6 +156,7 @@ std::pair<ScmMetrics, torch::Tensor> CausalModel::Step(const torch::Tensor& s,
   const VaeLoss m_loss = impl.m_vae->Loss(torch::cat({s, g, u}, /*dim=*/1), config_.kl_weight);
   impl.m_optimiser.zero_grad();
   m_loss.total.backward();
+  nn::AverageGradients(impl.m_params, impl.world);
   {
     ScopedPhase adam("scm/adam");
     impl.m_optimiser.step();
@@ -188,16 +201,34 @@ void CausalModel::UpdateInferenceNoise(const torch::Tensor& s, const torch::Tens
 
 // e_u [B, u_dim]
 void CausalModel::AddToInferenceNoise(const torch::Tensor& e_u) {
-  const int64_t n = e_u.size(0);
-  if (n == 0) return;
-  const torch::Tensor batch_mean = e_u.to(torch::kFloat64).mean(0);
   Impl& impl = *impl_;
+  int64_t n = e_u.size(0);
+  torch::Tensor batch_mean;
+  if (SizeOf(impl.world) == 1) {
+    if (n == 0) return;
+    batch_mean = e_u.to(torch::kFloat64).mean(0);
+  } else {
+    // the rows of every rank: [sum of e_u over the rows | rows], summed over the ranks
+    torch::Tensor sums = torch::cat({e_u.to(torch::kFloat64).sum(0),
+                                     torch::tensor({static_cast<double>(n)}, torch::kFloat64)});
+    impl.world->Sum(sums.data_ptr<double>(), sums.numel());
+    n = static_cast<int64_t>(sums[-1].item<double>());
+    if (n == 0) return;
+    batch_mean = sums.narrow(0, 0, config_.u_dim) / static_cast<double>(n);
+  }
   impl.mu_u_count += n;
   impl.mu_u_star += (batch_mean - impl.mu_u_star) * (static_cast<double>(n) / impl.mu_u_count);
 }
 
 // [u_dim] float32
 torch::Tensor CausalModel::InferenceNoise() const { return impl_->mu_u_star.to(torch::kFloat32); }
+
+std::vector<torch::Tensor> CausalModel::State() const {
+  std::vector<torch::Tensor> all = impl_->u_vae->parameters();
+  for (const torch::Tensor& p : impl_->m_vae->parameters()) all.push_back(p);
+  all.push_back(impl_->mu_u_star);
+  return all;
+}
 
 void CausalModel::Save(const std::string& path) const {
   // both VAEs, both optimisers and mu_u* in one archive

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "cfgail/core/collective.h"
 #include "cfgail/core/config_fields.h"
 #include "cfgail/core/json.h"
 
@@ -67,7 +68,11 @@ struct ScmMetrics {
 
 class CausalModel {
  public:
-  CausalModel(int s_dim, int g_dim, int a_dim, const ScmConfig& config);
+  // With a `world` of several ranks (core/collective.h) both VAEs start from rank 0's initial
+  // weights, every step averages their gradients over the ranks first, and mu_u* is the running
+  // mean over the rows of all ranks.
+  CausalModel(int s_dim, int g_dim, int a_dim, const ScmConfig& config,
+              Collective* world = nullptr);
 
   // One alternating step (Fig. 2): update the u-VAE on (s, g, a) with eq. 4, sample u from the
   // updated q^u, update the m-VAE on (s, g, u) with eq. 5. s [B, s_dim], g [B, g_dim], a [B, a_dim].
@@ -96,6 +101,8 @@ class CausalModel {
   void Save(const std::string& path) const;
   void Load(const std::string& path);
   const ScmConfig& Config() const { return config_; }
+  // both VAEs' parameters, then mu_u* [u_dim] (float64)
+  std::vector<torch::Tensor> State() const;
 
  private:
   // Update's step; also returns e_u(s, g, a) [B, u_dim] of the updated u-encoder

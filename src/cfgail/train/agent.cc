@@ -1,6 +1,7 @@
 #include "cfgail/train/agent.h"
 
 #include "cfgail/core/error.h"
+#include "cfgail/nn/data_parallel.h"
 #include "cfgail/train/methods.h"
 #include "cfgail/train/probes.h"
 
@@ -38,9 +39,10 @@ Metrics MetricMeans::Means() const {
   return out;
 }
 
-Agent::Agent(const TrainConfig& config, AgentDims dims, rl::RewardFn env_reward)
+Agent::Agent(const TrainConfig& config, AgentDims dims, rl::RewardFn env_reward,
+             Collective* world)
     : impl_(std::make_unique<Impl>()) {
-  impl_->learner = MakeLearner(config, dims, std::move(env_reward));
+  impl_->learner = MakeLearner(config, dims, std::move(env_reward), world);
 }
 
 Agent::~Agent() = default;
@@ -95,5 +97,9 @@ CounterfactualQuality Agent::MeasureCounterfactuals(rl::ReplayBuffer& expert, in
 void Agent::Save(const std::filesystem::path& dir) const { impl_->learner->Save(dir); }
 
 void Agent::Load(const std::filesystem::path& dir) { impl_->learner->Load(dir); }
+
+std::string Agent::StateDigest() const {
+  return nn::TensorsDigest(impl_->learner->StateTensors());
+}
 
 }  // namespace cfgail::train

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "cfgail/core/collective.h"
 #include "cfgail/core/json.h"
 #include "cfgail/core/rng.h"
 #include "cfgail/data/episode.h"
@@ -57,7 +58,10 @@ class Learner;
 
 class Agent {
  public:
-  Agent(const TrainConfig& config, AgentDims dims, rl::RewardFn env_reward);
+  // Over the ranks of `world` (null: one process), whose learnable state it keeps the same
+  // (methods.h).
+  Agent(const TrainConfig& config, AgentDims dims, rl::RewardFn env_reward,
+        Collective* world = nullptr);
   ~Agent();
   Agent(const Agent&) = delete;
   Agent& operator=(const Agent&) = delete;
@@ -97,6 +101,9 @@ class Agent {
   // Every learnable state (networks, optimisers, normalisers) to/from files in `dir`.
   void Save(const std::filesystem::path& dir) const;
   void Load(const std::filesystem::path& dir);
+  // SHA-256 (hex) of every network's parameters, the normalisers' statistics and mu_u*: equal on
+  // every rank of a run unless the ranks diverged.
+  std::string StateDigest() const;
 
  private:
   struct Impl;

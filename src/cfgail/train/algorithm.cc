@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "cfgail/core/phase_times.h"
+#include "cfgail/train/data_parallel.h"
 #include "cfgail/train/rollout.h"
 
 namespace cfgail::train {
@@ -24,7 +25,8 @@ std::string ProgressText(const RunState& run, double updates_per_s) {
   }
   char text[160];
   std::snprintf(text, sizeof(text), "epoch %d/%d  env steps %ld  %.0f updates/s  success %s",
-                run.epoch, run.config.epochs, run.env_steps, updates_per_s, success);
+                run.epoch, run.config.epochs, run.env_steps * SizeOf(run.world), updates_per_s,
+                success);
   return text;
 }
 
@@ -55,7 +57,7 @@ void RunAlgorithm1(RunState& run, int last_epoch, const EpochEnd& end, ProgressL
       for (int k = 0; k < c.episodes_per_cycle; ++k) {
         ScopedPhase phase("rollouts");
         const data::Episode e = RunEpisode(
-            *run.env, explorer, SplitSeed(SplitSeed(c.seed, kTrainEpisodes), run.episodes++));
+            *run.env, explorer, SplitSeed(SplitSeed(run.rank_seed, kTrainEpisodes), run.episodes++));
         StoreEpisode(e, R);
         ScopedPhase normalisers("normalisers");
         agent.UpdateNormalisers(e, run.norm_rng);
@@ -76,14 +78,16 @@ void RunAlgorithm1(RunState& run, int last_epoch, const EpochEnd& end, ProgressL
                                                               std::max(update_s, 1e-9)));
       }
     }
-    // the epoch's row: mean metrics and counters, the caller's evaluation, then the checkpoint
+    // the epoch's row: mean metrics (over the ranks) and counters (summed over the ranks), the
+    // caller's evaluation, then the checkpoint
     Metrics row = means.Means();
-    row["epoch"] = run.epoch;
-    row["episodes"] = static_cast<double>(run.episodes);
-    row["env_steps"] = static_cast<double>(run.env_steps);
     row["train/success_rate"] =
         static_cast<double>(train_successes) / (c.cycles * c.episodes_per_cycle);
     row["time/updates_per_s"] = c.cycles * c.updates_per_cycle / std::max(update_s, 1e-9);
+    AverageOverRanks(row, run.world);
+    row["epoch"] = run.epoch;
+    row["episodes"] = SumOverRanks(static_cast<double>(run.episodes), run.world);
+    row["env_steps"] = SumOverRanks(static_cast<double>(run.env_steps), run.world);
     end.evaluate(row);
     run.wall_s += SecondsSince(epoch_start);
     row["wall_s"] = run.wall_s;

@@ -20,6 +20,8 @@ struct EpochEnd {
 // Runs Algorithm 1 on `run` from its current epoch up to `last_epoch`. Each epoch's row (mean
 // losses, counters, train success, updates/s, then `end.evaluate`'s columns and the wall time)
 // is appended to run.rows before `end.save`. `progress` (may be null) shows the cycles.
+// With several ranks (run.world) every rank runs it on its own episodes and batches; the row's
+// metrics are means over the ranks, its episodes and env_steps sums.
 void RunAlgorithm1(RunState& run, int last_epoch, const EpochEnd& end, ProgressLine* progress);
 
 }  // namespace cfgail::train

@@ -35,22 +35,32 @@ torch::Tensor FromHex(const std::string& hex, const std::string& where) {
   return t;
 }
 
-// the SHA-256 of every file of a staged checkpoint but state.json
+// the SHA-256 of every file of a staged checkpoint, by its path in it (rank-<r>/... for the other
+// ranks' parts), but the checkpoint's own state.json
 Json FileHashes(const fs::path& dir) {
   Json hashes = Json::object();
-  for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
-    if (e.path().filename() != "state.json") {
-      hashes[e.path().filename().string()] = Sha256HexOfFile(e.path());
-    }
+  for (const fs::directory_entry& e : fs::recursive_directory_iterator(dir)) {
+    const std::string name = e.path().lexically_relative(dir).generic_string();
+    if (e.is_regular_file() && name != "state.json") hashes[name] = Sha256HexOfFile(e.path());
   }
   return hashes;
 }
 
-// every file state.json names has its hash (checkpoints from before hashes name none)
-void CheckFileHashes(const Json& state, const fs::path& dir, const std::string& where) {
+// the part of a checkpoint folder that rank `rank` writes and reads: the folder itself for rank 0,
+// its rank-<r>/ for the others
+fs::path PartOf(const fs::path& checkpoint, int rank) {
+  return rank == 0 ? checkpoint : checkpoint / ("rank-" + std::to_string(rank));
+}
+
+// every file of rank `rank`'s part that state.json names has its hash (checkpoints from before
+// hashes name none)
+void CheckFileHashes(const Json& state, const fs::path& dir, int rank, const std::string& where) {
   if (!state.contains("files")) return;
   const Json files = JsonGet<Json>(state, "files", where);
+  const std::string prefix = rank == 0 ? "" : "rank-" + std::to_string(rank) + "/";
   for (const auto& [name, hash] : files.items()) {
+    const bool in_part = rank == 0 ? name.find('/') == std::string::npos : name.rfind(prefix, 0) == 0;
+    if (!in_part) continue;
     const fs::path file = dir / name;
     if (!hash.is_string() || Sha256HexOfFile(file) != hash.get<std::string>()) {
       throw Error(file.string() + ": damaged (its SHA-256 differs from the one in " + where + ")");
@@ -75,43 +85,16 @@ std::vector<Metrics> ReadRows(const Json& state, const std::string& where) {
   return rows;
 }
 
-}  // namespace
-
-void SaveCheckpoint(const RunState& run, const fs::path& run_dir) {
-  const fs::path target = run_dir / "checkpoint";
-  const fs::path stage = TempSibling(target);
-  try {
-    // every part into the staging folder, then state.json naming their hashes, then one swap
-    fs::create_directories(stage);
-    run.agent->Save(stage);
-    run.buffer->Save((stage / "buffer.bin").string());
-    if (run.expert_buffer) run.expert_buffer->Save((stage / "expert_buffer.bin").string());
-    Json rows_json = Json::array();
-    for (const Metrics& r : run.rows) rows_json.push_back(r);
-    const Json state = {
-        {"epoch", run.epoch}, {"episodes", run.episodes}, {"env_steps", run.env_steps},
-        {"wall_s", run.wall_s}, {"scm_pretrained", run.scm_pretrained},
-        {"explore_rng", run.explore_rng.State()}, {"cf_rng", run.cf_rng.State()},
-        {"norm_rng", run.norm_rng.State()}, {"log_rng", run.log_rng.State()},
-        {"torch_rng", ToHex(at::detail::getDefaultCPUGenerator().get_state())},
-        {"rows", rows_json}, {"files", FileHashes(stage)}};
-    WriteJsonFile(stage / "state.json", state);
-    ReplaceWith(stage, target);
-  } catch (...) {
-    std::error_code ignored;
-    fs::remove_all(stage, ignored);
-    throw;
-  }
+// this rank's counters and RNG states
+Json RankState(const RunState& run) {
+  return {{"epoch", run.epoch}, {"episodes", run.episodes}, {"env_steps", run.env_steps},
+          {"wall_s", run.wall_s}, {"scm_pretrained", run.scm_pretrained},
+          {"explore_rng", run.explore_rng.State()}, {"cf_rng", run.cf_rng.State()},
+          {"norm_rng", run.norm_rng.State()}, {"log_rng", run.log_rng.State()},
+          {"torch_rng", ToHex(at::detail::getDefaultCPUGenerator().get_state())}};
 }
 
-void LoadCheckpoint(RunState& run, const fs::path& run_dir) {
-  const fs::path dir = run_dir / "checkpoint";
-  const std::string where = (dir / "state.json").string();
-  const Json state = ReadJsonFile(dir / "state.json");
-  CheckFileHashes(state, dir, where);
-  run.agent->Load(dir);
-  run.buffer->Load((dir / "buffer.bin").string());
-  if (run.expert_buffer) run.expert_buffer->Load((dir / "expert_buffer.bin").string());
+void SetRankState(RunState& run, const Json& state, const std::string& where) {
   run.epoch = JsonGet<int>(state, "epoch", where);
   run.episodes = JsonGet<long>(state, "episodes", where);
   run.env_steps = JsonGet<long>(state, "env_steps", where);
@@ -128,6 +111,111 @@ void LoadCheckpoint(RunState& run, const fs::path& run_dir) {
   } catch (const c10::Error& e) {
     throw Error(where + ": 'torch_rng' is not a torch generator state (" +
                 e.what_without_backtrace() + ")");
+  }
+}
+
+// this rank's part of a staged checkpoint: the agent's files, its buffers and (other ranks) its
+// state.json
+void WritePart(const RunState& run, const fs::path& part) {
+  fs::create_directories(part);
+  run.agent->Save(part);
+  run.buffer->Save((part / "buffer.bin").string());
+  if (run.expert_buffer) run.expert_buffer->Save((part / "expert_buffer.bin").string());
+  if (run.rank > 0) WriteJsonFile(part / "state.json", RankState(run));
+}
+
+// the checkpoint's state.json, last: rank 0's counters and RNG states, the progress rows, the
+// number of ranks (where more than one) and the hash of every other file of every part
+void WriteState(const RunState& run, const fs::path& stage) {
+  Json state = RankState(run);
+  Json rows = Json::array();
+  for (const Metrics& r : run.rows) rows.push_back(r);
+  state["rows"] = rows;
+  if (SizeOf(run.world) > 1) state["ranks"] = SizeOf(run.world);
+  state["files"] = FileHashes(stage);
+  WriteJsonFile(stage / "state.json", state);
+}
+
+// several ranks: each writes its part and reports it to rank 0 with the digest of its learnable
+// state; rank 0 promotes the staged checkpoint only when every part is written and every digest
+// is its own, and tells every rank the outcome
+void SaveCheckpointOfRanks(const RunState& run, const fs::path& target, const fs::path& stage) {
+  Collective& world = *run.world;
+  Json report = {{"digest", run.agent->StateDigest()}, {"error", ""}};
+  try {
+    WritePart(run, PartOf(stage, run.rank));
+  } catch (const std::exception& e) {
+    report["error"] = e.what();
+  }
+  const std::vector<std::string> reports = world.Gather(report.dump());
+  std::string outcome;
+  if (run.rank == 0) {
+    try {
+      for (size_t r = 0; r < reports.size(); ++r) {
+        const Json got = Json::parse(reports[r]);
+        if (!got["error"].get<std::string>().empty()) {
+          throw Error("rank " + std::to_string(r) + ": " + got["error"].get<std::string>());
+        }
+        if (got["digest"] != report["digest"]) {
+          throw Error(target.string() + ": at epoch " + std::to_string(run.epoch) + " rank " +
+                      std::to_string(r) + "'s networks or normalisers differ from rank 0's "
+                      "(the ranks diverged)");
+        }
+      }
+      WriteState(run, stage);
+      ReplaceWith(stage, target);
+    } catch (const std::exception& e) {
+      outcome = e.what();
+      std::error_code ignored;
+      fs::remove_all(stage, ignored);
+    }
+  }
+  world.Broadcast(outcome);
+  if (!outcome.empty()) throw Error(outcome);
+}
+
+}  // namespace
+
+void SaveCheckpoint(const RunState& run, const fs::path& run_dir) {
+  const fs::path target = run_dir / "checkpoint";
+  // rank 0 names the staging folder; every rank writes its part into it
+  std::string stage = run.rank == 0 ? TempSibling(target).string() : "";
+  if (SizeOf(run.world) > 1) {
+    run.world->Broadcast(stage);
+    SaveCheckpointOfRanks(run, target, stage);
+    return;
+  }
+  try {
+    // every part into the staging folder, then state.json naming their hashes, then one swap
+    WritePart(run, stage);
+    WriteState(run, stage);
+    ReplaceWith(stage, target);
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove_all(stage, ignored);
+    throw;
+  }
+}
+
+void LoadCheckpoint(RunState& run, const fs::path& run_dir, int ranks) {
+  const fs::path dir = run_dir / "checkpoint";
+  const std::string where = (dir / "state.json").string();
+  const Json state = ReadJsonFile(dir / "state.json");
+  const int written = state.contains("ranks") ? JsonGet<int>(state, "ranks", where) : 1;
+  if (written != ranks) {
+    throw Error(where + ": a checkpoint of " + std::to_string(written) + " ranks, expected " +
+                std::to_string(ranks) + " (config.json \"ranks\")");
+  }
+  // this rank's part: its files checked against the hashes, its counters and RNG states
+  const fs::path part = PartOf(dir, run.rank);
+  CheckFileHashes(state, dir, run.rank, where);
+  run.agent->Load(part);
+  run.buffer->Load((part / "buffer.bin").string());
+  if (run.expert_buffer) run.expert_buffer->Load((part / "expert_buffer.bin").string());
+  if (run.rank == 0) {
+    SetRankState(run, state, where);
+  } else {
+    SetRankState(run, ReadJsonFile(part / "state.json"), (part / "state.json").string());
   }
   run.rows = ReadRows(state, where);
   if (run.epoch < 0 || run.epoch > run.config.epochs ||

@@ -3,6 +3,11 @@
 // of each other file). It is staged beside the run's checkpoint/ and promoted in one atomic swap
 // (core/files.h ReplaceWith), so at every instant one complete checkpoint exists; loading checks
 // every file's hash before parsing it, so a damaged file is an Error, never a silent resume.
+// A run of several ranks (data_parallel.h) writes one checkpoint: rank 0's part where a single
+// process writes its files, rank r's (agent files, buffers, its own state.json of counters and RNG
+// states) in rank-<r>/, every part into the same staging folder. Rank 0 writes state.json (with
+// "ranks" and every part's hashes) and swaps the folder in only when every rank has reported its
+// part written and the same learnable state as rank 0's: so a checkpoint holds all ranks or none.
 #pragma once
 
 #include <filesystem>
@@ -12,11 +17,13 @@
 namespace cfgail::train {
 
 // Writes run_dir/checkpoint from `run`; removes its staging folder when a write fails.
+// Collective with several ranks: every rank calls it, and every rank throws when any part fails.
 void SaveCheckpoint(const RunState& run, const std::filesystem::path& run_dir);
 
 // Restores `run` (whose config, agent and buffers are built) from run_dir/checkpoint. Throws
 // Error naming the file on a missing or damaged file, a hash mismatch, or state that does not
-// match the config.
-void LoadCheckpoint(RunState& run, const std::filesystem::path& run_dir);
+// match the config, or a checkpoint of another number of ranks. Each rank reads its own part.
+// `ranks`: the number of ranks whose checkpoint it must be (SizeOf(run.world) to train on).
+void LoadCheckpoint(RunState& run, const std::filesystem::path& run_dir, int ranks);
 
 }  // namespace cfgail::train

@@ -50,6 +50,7 @@ void TrainConfig::Validate() const {
   count("test_episodes", test_episodes, 1000000);
   count("buffer_episodes", buffer_episodes, 1000000);
   count("threads", threads, 256);
+  count("ranks", ranks, 1 << 16);
   count("num_demos", num_demos, 100000);
   count("reward_samples", reward_samples, 1 << 20);
   Require(noise_eps >= 0, "noise_eps", ">= 0", noise_eps);

@@ -42,6 +42,7 @@ struct TrainConfig {
   Method method = Method::kCfGoalGail;
   uint64_t seed = 0;
   int threads = 1;                 // LibTorch threads of this process
+  int ranks = 1;                   // MPI ranks of the run: set from mpirun -np at the start
 
   // loop sizes (an epoch = cycles x (episodes_per_cycle rollouts, updates_per_cycle updates))
   int epochs = 50;
@@ -84,7 +85,8 @@ struct TrainConfig {
   template <typename Self, typename Visit>
   static void Fields(Self& c, Visit&& visit) {
     visit("env", c.env), visit("method", c.method), visit("seed", c.seed);
-    visit("threads", c.threads), visit("epochs", c.epochs), visit("cycles", c.cycles);
+    visit("threads", c.threads), visit("ranks", c.ranks), visit("epochs", c.epochs);
+    visit("cycles", c.cycles);
     visit("episodes_per_cycle", c.episodes_per_cycle);
     visit("updates_per_cycle", c.updates_per_cycle), visit("batch_size", c.batch_size);
     visit("test_episodes", c.test_episodes), visit("buffer_episodes", c.buffer_episodes);

@@ -68,17 +68,18 @@ int MotivatorActorInDim(const TrainConfig& c, AgentDims d) {
 
 // ---- Learner: DDPG+HER ----
 
-Learner::Learner(const TrainConfig& config, AgentDims dims, rl::RewardFn env_reward)
-    : Learner(config, dims, std::move(env_reward), dims.obs + dims.goal, config.ddpg) {}
+Learner::Learner(const TrainConfig& config, AgentDims dims, rl::RewardFn env_reward,
+                 Collective* world)
+    : Learner(config, dims, std::move(env_reward), dims.obs + dims.goal, config.ddpg, world) {}
 
 Learner::Learner(const TrainConfig& config, AgentDims dims, rl::RewardFn env_reward,
-                 int actor_in_dim, const rl::DdpgConfig& ddpg)
+                 int actor_in_dim, const rl::DdpgConfig& ddpg, Collective* world)
     : config_(config),
       dims_(dims),
       env_reward_(std::move(env_reward)),
-      obs_norm_(dims.obs, config.normaliser),
-      goal_norm_(dims.goal, config.normaliser),
-      ddpg_(actor_in_dim, dims.obs + dims.goal, dims.action, ddpg) {}
+      obs_norm_(dims.obs, config.normaliser, world),
+      goal_norm_(dims.goal, config.normaliser, world),
+      ddpg_(actor_in_dim, dims.obs + dims.goal, dims.action, ddpg, world) {}
 
 rl::TransitionBatch Learner::SampleTransitions(rl::ReplayBuffer& buffer, int rows,
                                               double relabel_p) const {
@@ -208,17 +209,29 @@ void Learner::Load(const std::filesystem::path& dir) {
   ddpg_.Load((dir / "ddpg.pt").string());
 }
 
+std::vector<torch::Tensor> Learner::StateTensors() const {
+  std::vector<torch::Tensor> all = ddpg_.Parameters();
+  for (const nn::Normaliser* norm : {&obs_norm_, &goal_norm_}) {
+    all.push_back(torch::tensor(norm->Mean(), torch::kFloat64));
+    all.push_back(torch::tensor(norm->Std(), torch::kFloat64));
+    all.push_back(torch::tensor({norm->Count()}, torch::kFloat64));
+  }
+  return all;
+}
+
 // ---- GoalGail: what D adds ----
 
-GoalGail::GoalGail(const TrainConfig& config, AgentDims dims, rl::RewardFn env_reward)
-    : GoalGail(config, dims, std::move(env_reward), dims.obs + dims.goal) {}
+GoalGail::GoalGail(const TrainConfig& config, AgentDims dims, rl::RewardFn env_reward,
+                   Collective* world)
+    : GoalGail(config, dims, std::move(env_reward), dims.obs + dims.goal, world) {}
 
 GoalGail::GoalGail(const TrainConfig& config, AgentDims dims, rl::RewardFn env_reward,
-                   int actor_in_dim)
-    : Learner(config, dims, std::move(env_reward), actor_in_dim, DdpgConfigForReward(config)),
+                   int actor_in_dim, Collective* world)
+    : Learner(config, dims, std::move(env_reward), actor_in_dim, DdpgConfigForReward(config),
+              world),
       transform_(config.reward),
       disc_(std::make_unique<gail::Discriminator>(dims.obs + dims.goal + dims.action,
-                                                  config.discriminator)) {}
+                                                  config.discriminator, world)) {}
 
 torch::Tensor GoalGail::Reward(const Rows& rows) {
   return disc_->Reward(gail::JoinTuples(rows.Tuples()), transform_);
@@ -265,11 +278,18 @@ void GoalGail::Load(const std::filesystem::path& dir) {
   disc_->Load((dir / "discriminator.pt").string());
 }
 
+std::vector<torch::Tensor> GoalGail::StateTensors() const {
+  std::vector<torch::Tensor> all = Learner::StateTensors();
+  for (const torch::Tensor& p : disc_->Parameters()) all.push_back(p);
+  return all;
+}
+
 // ---- CfGoalGail: what the causal model adds ----
 
-CfGoalGail::CfGoalGail(const TrainConfig& config, AgentDims dims, rl::RewardFn env_reward)
-    : GoalGail(config, dims, std::move(env_reward), MotivatorActorInDim(config, dims)),
-      scm_(dims.obs, dims.goal, dims.action, config.scm) {}
+CfGoalGail::CfGoalGail(const TrainConfig& config, AgentDims dims, rl::RewardFn env_reward,
+                       Collective* world)
+    : GoalGail(config, dims, std::move(env_reward), MotivatorActorInDim(config, dims), world),
+      scm_(dims.obs, dims.goal, dims.action, config.scm, world) {}
 
 torch::Tensor CfGoalGail::WithMotivator(const torch::Tensor& s, const torch::Tensor& g,
                                         const torch::Tensor& m) const {
@@ -354,18 +374,24 @@ void CfGoalGail::Load(const std::filesystem::path& dir) {
   scm_.Load((dir / "scm.pt").string());
 }
 
+std::vector<torch::Tensor> CfGoalGail::StateTensors() const {
+  std::vector<torch::Tensor> all = GoalGail::StateTensors();
+  for (const torch::Tensor& t : scm_.State()) all.push_back(t);
+  return all;
+}
+
 // ---- the registry ----
 
 std::unique_ptr<Learner> MakeLearner(const TrainConfig& config, AgentDims dims,
-                                     rl::RewardFn env_reward) {
+                                     rl::RewardFn env_reward, Collective* world) {
   using Factory = std::function<std::unique_ptr<Learner>(const TrainConfig&, AgentDims,
-                                                         rl::RewardFn)>;
+                                                         rl::RewardFn, Collective*)>;
   static const std::map<Method, Factory> methods = {
       {Method::kHer, [](auto... a) { return std::make_unique<Learner>(a...); }},
       {Method::kGoalGail, [](auto... a) { return std::make_unique<GoalGail>(a...); }},
       {Method::kCfGoalGail, [](auto... a) { return std::make_unique<CfGoalGail>(a...); }},
   };
-  return methods.at(config.method)(config, dims, std::move(env_reward));
+  return methods.at(config.method)(config, dims, std::move(env_reward), world);
 }
 
 }  // namespace cfgail::train

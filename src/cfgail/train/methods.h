@@ -36,9 +36,13 @@ struct Rows {
 };
 
 // DDPG+HER, and the base of the imitation methods.
+// With a `world` of several ranks (core/collective.h) every network starts from rank 0's weights
+// and averages its gradients over the ranks, and the normalisers and mu_u* count every rank's
+// rows: the ranks hold the same learnable state throughout.
 class Learner {
  public:
-  Learner(const TrainConfig& config, AgentDims dims, rl::RewardFn env_reward);
+  Learner(const TrainConfig& config, AgentDims dims, rl::RewardFn env_reward,
+          Collective* world = nullptr);
   virtual ~Learner() = default;
   Learner(const Learner&) = delete;
   Learner& operator=(const Learner&) = delete;
@@ -81,6 +85,9 @@ class Learner {
   // Networks, optimisers and normalisers to/from files in `dir`.
   virtual void Save(const std::filesystem::path& dir) const;
   virtual void Load(const std::filesystem::path& dir);
+  // Every network's parameters, the normalisers' statistics and mu_u*: what must be the same on
+  // every rank.
+  virtual std::vector<torch::Tensor> StateTensors() const;
 
   const TrainConfig& Config() const { return config_; }
   AgentDims Dims() const { return dims_; }
@@ -91,7 +98,7 @@ class Learner {
  protected:
   // for subclasses whose actor input is wider than (s, g)
   Learner(const TrainConfig& config, AgentDims dims, rl::RewardFn env_reward, int actor_in_dim,
-          const rl::DdpgConfig& ddpg);
+          const rl::DdpgConfig& ddpg, Collective* world);
 
   TrainConfig config_;
   AgentDims dims_;
@@ -104,7 +111,8 @@ class Learner {
 // expert tuples relabelled like the policy's.
 class GoalGail : public Learner {
  public:
-  GoalGail(const TrainConfig& config, AgentDims dims, rl::RewardFn env_reward);
+  GoalGail(const TrainConfig& config, AgentDims dims, rl::RewardFn env_reward,
+           Collective* world = nullptr);
 
   torch::Tensor Reward(const Rows& rows) override;
   Metrics UpdateDiscriminator(rl::ReplayBuffer& policy, rl::ReplayBuffer& expert,
@@ -115,9 +123,11 @@ class GoalGail : public Learner {
 
   void Save(const std::filesystem::path& dir) const override;
   void Load(const std::filesystem::path& dir) override;
+  std::vector<torch::Tensor> StateTensors() const override;
 
  protected:
-  GoalGail(const TrainConfig& config, AgentDims dims, rl::RewardFn env_reward, int actor_in_dim);
+  GoalGail(const TrainConfig& config, AgentDims dims, rl::RewardFn env_reward, int actor_in_dim,
+           Collective* world);
 
  private:
   gail::RewardTransform transform_;
@@ -128,7 +138,8 @@ class GoalGail : public Learner {
 // m = e_m(s, g, mu_u*) (eq. 9-10) and eq. 8's counterfactual rows on D's policy side.
 class CfGoalGail : public GoalGail {
  public:
-  CfGoalGail(const TrainConfig& config, AgentDims dims, rl::RewardFn env_reward);
+  CfGoalGail(const TrainConfig& config, AgentDims dims, rl::RewardFn env_reward,
+             Collective* world = nullptr);
 
   torch::Tensor ActorIn(const torch::Tensor& s, const torch::Tensor& g) override;
   std::vector<float> ActorInOne(const std::vector<float>& s, const std::vector<float>& g) override;
@@ -139,6 +150,7 @@ class CfGoalGail : public GoalGail {
 
   void Save(const std::filesystem::path& dir) const override;
   void Load(const std::filesystem::path& dir) override;
+  std::vector<torch::Tensor> StateTensors() const override;
 
  private:
   // (s, g, m) or m alone (policy_input), for a given motivator m [B, m_dim]
@@ -148,8 +160,8 @@ class CfGoalGail : public GoalGail {
   scm::CausalModel scm_;
 };
 
-// The method of config.method.
+// The method of config.method, over the ranks of `world` (null: one process).
 std::unique_ptr<Learner> MakeLearner(const TrainConfig& config, AgentDims dims,
-                                     rl::RewardFn env_reward);
+                                     rl::RewardFn env_reward, Collective* world = nullptr);
 
 }  // namespace cfgail::train

@@ -8,6 +8,7 @@
 #include <memory>
 #include <vector>
 
+#include "cfgail/core/collective.h"
 #include "cfgail/core/rng.h"
 #include "cfgail/data/episode.h"
 #include "cfgail/env/goal_env.h"
@@ -30,13 +31,23 @@ enum SeedStream : uint64_t {
   kCounterfactuals,
   kNormaliser,
   kLogging,
+  kRankStreams = 1 << 20,  // rank r > 0 draws from SplitSeed(seed, kRankStreams + r)
 };
 
+// The seed behind rank `rank`'s streams: the run seed itself on rank 0, so that one process
+// computes what it computes without MPI. The demos and the test episodes' goals come from the run
+// seed on every rank.
+uint64_t RankSeed(uint64_t seed, int rank);
+
 struct RunState {
-  // Builds the env, the agent (torch seeded first) and the empty policy buffer.
-  explicit RunState(const TrainConfig& config);
+  // Builds the env, the agent (torch seeded first) and the empty policy buffer, as rank
+  // RankOf(world) of SizeOf(world) (null: one process).
+  explicit RunState(const TrainConfig& config, Collective* world = nullptr);
 
   TrainConfig config;
+  Collective* world;
+  int rank;
+  uint64_t rank_seed;  // RankSeed(config.seed, rank)
   std::unique_ptr<env::GoalEnv> env;
   std::vector<data::Episode> demos;
   std::unique_ptr<Agent> agent;

@@ -24,6 +24,7 @@
 #include "cfgail/train/agent.h"
 #include "cfgail/train/algorithm.h"
 #include "cfgail/train/checkpoint.h"
+#include "cfgail/train/data_parallel.h"
 #include "cfgail/train/build_commit.h"
 #include "cfgail/train/rollout.h"
 #include "cfgail/train/run_files.h"
@@ -50,6 +51,17 @@ void SetMeanStd(Metrics& row, const std::string& prefix, const std::vector<float
   row[prefix + "_std"] = std;
 }
 
+// A run trains on the number of ranks it started on; anything else is an Error naming both.
+void CheckRanks(const fs::path& run_dir, int ranks, const Collective* world) {
+  if (ranks == SizeOf(world)) return;
+  throw Error(run_dir.string() + ": the run trains on " + std::to_string(ranks) +
+              " ranks (config.json \"ranks\"), this resume has " + std::to_string(SizeOf(world)) +
+              ": continue it with " +
+              (ranks == 1 ? std::string("cfgail train --resume")
+                          : "mpirun -np " + std::to_string(ranks) + " cfgail train --resume") +
+              " " + run_dir.string());
+}
+
 // In a run directory from a start's first write until its config.json: the folder is cfgail's.
 constexpr const char* kStartMarker = ".cfgail-starting";
 
@@ -66,15 +78,22 @@ const std::vector<std::string>& ProgressColumns() {
   return columns;
 }
 
-RunState::RunState(const TrainConfig& c)
+uint64_t RankSeed(uint64_t seed, int rank) {
+  return rank == 0 ? seed : SplitSeed(seed, kRankStreams + static_cast<uint64_t>(rank));
+}
+
+RunState::RunState(const TrainConfig& c, Collective* world_in)
     : config(c),
-      explore_rng(SplitSeed(c.seed, kExploration)),
-      cf_rng(SplitSeed(c.seed, kCounterfactuals)),
-      norm_rng(SplitSeed(c.seed, kNormaliser)),
-      log_rng(SplitSeed(c.seed, kLogging)) {
+      world(world_in),
+      rank(RankOf(world_in)),
+      rank_seed(RankSeed(c.seed, rank)),
+      explore_rng(SplitSeed(rank_seed, kExploration)),
+      cf_rng(SplitSeed(rank_seed, kCounterfactuals)),
+      norm_rng(SplitSeed(rank_seed, kNormaliser)),
+      log_rng(SplitSeed(rank_seed, kLogging)) {
   config.Validate();
   nn::SetNumThreads(config.threads);  // LibTorch's and OpenBLAS's own pool
-  torch::manual_seed(SplitSeed(config.seed, kTorchSeed));
+  torch::manual_seed(SplitSeed(rank_seed, kTorchSeed));
   env = env::MakeEnv(config.env);
   const AgentDims dims{env->ObsDim(), env->GoalDim(), env->ActionDim()};
   const env::GoalEnv* env_ptr = env.get();
@@ -85,22 +104,24 @@ RunState::RunState(const TrainConfig& c)
     env_ptr->ComputeReward(a.data(), g.data(), n, r.data());
     for (int i = 0; i < n; ++i) out[i] = static_cast<float>(r[i]);
   };
-  agent = std::make_unique<Agent>(config, dims, reward);
+  agent = std::make_unique<Agent>(config, dims, reward, world);
   buffer = std::make_unique<rl::ReplayBuffer>(dims.obs, dims.goal, dims.action,
                                               env->MaxEpisodeSteps(), config.buffer_episodes,
-                                              SplitSeed(config.seed, kPolicyBuffer));
+                                              SplitSeed(rank_seed, kPolicyBuffer));
 }
 
 struct Trainer::Impl : RunState {
   fs::path run_dir;
   std::unique_ptr<RunLock> lock;  // held for the trainer's life: one writer per run
 
-  Impl(const TrainConfig& c, fs::path dir, std::unique_ptr<RunLock> held)
-      : RunState(c), run_dir(std::move(dir)), lock(std::move(held)) {}
+  // `held` is rank 0's lock (null on the other ranks)
+  Impl(const TrainConfig& c, fs::path dir, std::unique_ptr<RunLock> held, Collective* world)
+      : RunState(c, world), run_dir(std::move(dir)), lock(std::move(held)) {}
 
   fs::path DemosDir() const { return run_dir / "demos"; }
 
-  // the demonstrations: recorded with the task's expert, or read from config.demos
+  // the demonstrations: recorded with the task's expert, or read from config.demos (the same on
+  // every rank; rank 0 writes them into the run)
   void PrepareDemos() {
     train::Demos recorded;
     if (config.demos.empty()) {
@@ -111,14 +132,14 @@ struct Trainer::Impl : RunState {
       config.num_demos = static_cast<int>(recorded.episodes.size());
     }
     demos = recorded.episodes;
-    data::WriteDataset(DemosDir(), recorded.info, demos);
+    if (rank == 0) data::WriteDataset(DemosDir(), recorded.info, demos);
   }
 
   // the expert buffer, relabelled like policy data; demos also seed the normalisers
   void LoadExpertBuffer(bool update_normalisers) {
     expert_buffer = std::make_unique<rl::ReplayBuffer>(
         env->ObsDim(), env->GoalDim(), env->ActionDim(), env->MaxEpisodeSteps(),
-        static_cast<int>(demos.size()), SplitSeed(config.seed, kExpertBuffer));
+        static_cast<int>(demos.size()), SplitSeed(rank_seed, kExpertBuffer));
     for (const data::Episode& e : demos) {
       if (e.Steps() != env->MaxEpisodeSteps()) {
         throw Error(DemosDir().string() + ": demo episodes must have " +
@@ -138,16 +159,22 @@ struct Trainer::Impl : RunState {
            config.trajectory_epochs.end();
   }
 
-  // the per-epoch evaluation: test episodes, D samples, trajectories, counterfactual quality
+  // the per-epoch evaluation: test episodes (split round-robin over the ranks, the same goals as
+  // one process's), then on rank 0 the D samples, trajectories and counterfactual quality
   void EvaluateEpoch(Metrics& row) {
     std::vector<data::Episode> tests;
     {
       ScopedPhase phase("epoch/test_episodes");
-      tests = RunEpisodes(*env, agent->Policy(), config.test_episodes,
-                          SplitSeed(SplitSeed(config.seed, kTestEpisodes), epoch));
+      const uint64_t seed = SplitSeed(SplitSeed(config.seed, kTestEpisodes), epoch);
+      for (int i = 0; i < config.test_episodes; ++i) {
+        if (RankOwns(i, world)) tests.push_back(RunEpisode(*env, agent->Policy(), SplitSeed(seed, i)));
+      }
     }
-    row["test/success_rate"] = SuccessRate(tests);
-    if (!expert_buffer) return;
+    const auto successes = std::count_if(tests.begin(), tests.end(),
+                                         [](const data::Episode& e) { return e.FinalSuccess(); });
+    row["test/success_rate"] =
+        SumOverRanks(static_cast<double>(successes), world) / config.test_episodes;
+    if (!expert_buffer || rank != 0) return;
     ScopedPhase phase("epoch/probes");
     const RewardSamples samples =
         agent->SampleRewards(*buffer, *expert_buffer, config.reward_samples, log_rng);
@@ -179,7 +206,7 @@ struct Trainer::Impl : RunState {
             [this] {
               ScopedPhase phase("epoch/checkpoint");
               SaveCheckpoint(*this, run_dir);
-              WriteCsv(run_dir / "progress.csv", ProgressColumns(), rows);
+              if (rank == 0) WriteCsv(run_dir / "progress.csv", ProgressColumns(), rows);
             }};
   }
 };
@@ -187,8 +214,20 @@ struct Trainer::Impl : RunState {
 Trainer::Trainer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Trainer::~Trainer() = default;
 
-std::unique_ptr<Trainer> Trainer::Create(const TrainConfig& config, const fs::path& run_dir,
-                                         const std::string& command) {
+std::unique_ptr<Trainer> Trainer::Create(const TrainConfig& config_in, const fs::path& run_dir,
+                                         const std::string& command, Collective* world) {
+  TrainConfig config = config_in;
+  config.ranks = SizeOf(world);
+  if (RankOf(world) > 0) {
+    // another rank: its own state and its part of the first checkpoint; rank 0 does the rest
+    auto impl = std::make_unique<Impl>(config, run_dir, nullptr, world);
+    if (impl->config.UsesDemos()) {
+      impl->PrepareDemos();
+      impl->LoadExpertBuffer(true);
+    }
+    SaveCheckpoint(*impl, run_dir);
+    return std::unique_ptr<Trainer>(new Trainer(std::move(impl)));
+  }
   // a run goes only into a new or empty directory (nothing a user owns is touched), or over an
   // unfinished start of cfgail's own (its marker file and no config.json: killed before its first
   // checkpoint was complete); checked again once this process holds the directory's lock
@@ -228,7 +267,7 @@ std::unique_ptr<Trainer> Trainer::Create(const TrainConfig& config, const fs::pa
     }
     WriteFileAtomic(marker, "a cfgail run being started (no config.json yet)\n");
     ours = true;
-    impl = std::make_unique<Impl>(config, run_dir, std::move(lock));
+    impl = std::make_unique<Impl>(config, run_dir, std::move(lock), world);
     fs::create_directories(run_dir / "rewards");
     if (impl->config.UsesDemos()) {
       impl->PrepareDemos();
@@ -256,29 +295,43 @@ std::unique_ptr<Trainer> Trainer::Create(const TrainConfig& config, const fs::pa
   return std::unique_ptr<Trainer>(new Trainer(std::move(impl)));
 }
 
-std::unique_ptr<Trainer> Trainer::Resume(const fs::path& run_dir, int epochs) {
+std::unique_ptr<Trainer> Trainer::Resume(const fs::path& run_dir, int epochs, Collective* world) {
+  return Load(run_dir, epochs, world, true);
+}
+
+std::unique_ptr<Trainer> Trainer::Open(const fs::path& run_dir) {
+  return Load(run_dir, 0, nullptr, false);
+}
+
+std::unique_ptr<Trainer> Trainer::Load(const fs::path& run_dir, int epochs, Collective* world,
+                                       bool to_train) {
   if (!fs::exists(run_dir / "config.json")) {
     throw Error(run_dir.string() + ": not a cfgail run (no config.json)");
   }
-  auto lock = std::make_unique<RunLock>(run_dir);
-  // staging left by a killed process of this run (this one holds the lock: no other writes)
-  for (const char* name : {"checkpoint", "progress.csv", "config.json", "run.json"}) {
-    RemoveStaleStaging(run_dir / name, StagingScope::kAll);
-  }
   TrainConfig config = TrainConfig::FromJson(ReadJsonFile(run_dir / "config.json"));
+  if (to_train) CheckRanks(run_dir, config.ranks, world);
+  std::unique_ptr<RunLock> lock;
+  if (RankOf(world) == 0) {
+    lock = std::make_unique<RunLock>(run_dir);
+    // staging left by a killed process of this run (this one holds the lock: no other writes)
+    for (const char* name : {"checkpoint", "progress.csv", "config.json", "run.json"}) {
+      RemoveStaleStaging(run_dir / name, StagingScope::kAll);
+    }
+  }
   if (epochs > 0) config.epochs = std::max(config.epochs, epochs);
-  auto impl = std::make_unique<Impl>(config, run_dir, std::move(lock));
+  auto impl = std::make_unique<Impl>(config, run_dir, std::move(lock), world);
   if (config.UsesDemos()) {
     impl->demos = data::ReadDataset(impl->DemosDir(), config.env).episodes;
     impl->LoadExpertBuffer(false);
   }
-  LoadCheckpoint(*impl, run_dir);
-  if (epochs > 0) WriteJsonFile(run_dir / "config.json", impl->config.ToJson());
+  LoadCheckpoint(*impl, run_dir, config.ranks);
+  if (epochs > 0 && impl->rank == 0) WriteJsonFile(run_dir / "config.json", impl->config.ToJson());
   return std::unique_ptr<Trainer>(new Trainer(std::move(impl)));
 }
 
 std::string Trainer::RecordResume(const std::string& command) {
   // run.json keeps the first call's commit, command and BLAS core; each resume appends its own
+  if (impl_->rank != 0) return "";
   const fs::path path = impl_->run_dir / "run.json";
   Json run = fs::exists(path) ? ReadJsonFile(path) : Json::object();
   // the core the run last trained on: the last resume's, else the first call's (none in runs
@@ -300,10 +353,12 @@ std::string Trainer::RecordResume(const std::string& command) {
 
 void Trainer::Train(int stop_after, bool quiet) {
   Impl& t = *impl_;
+  CheckRanks(t.run_dir, t.config.ranks, t.world);
   const int last = stop_after > 0 ? std::min(t.config.epochs, t.epoch + stop_after) : t.config.epochs;
   ProgressLine progress("cycle", static_cast<long>(last - t.epoch) * t.config.cycles);
-  RunAlgorithm1(t, last, t.Hooks(), quiet ? nullptr : &progress);
-  if (!quiet) progress.Finish();
+  const bool show = !quiet && t.rank == 0;
+  RunAlgorithm1(t, last, t.Hooks(), show ? &progress : nullptr);
+  if (show) progress.Finish();
 }
 
 int Trainer::EpochsDone() const { return impl_->epoch; }

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "cfgail/core/collective.h"
 #include "cfgail/core/json.h"
 #include "cfgail/data/episode.h"
 #include "cfgail/expert/policy.h"
@@ -22,22 +23,32 @@ class Trainer {
  public:
   // Starts a new run in `run_dir`; throws Error when it already holds one. `command` is stored in
   // run.json. Records the demos (or reads config.demos) and pretrains the SCM.
+  // With a `world` of several ranks (data_parallel.h) every rank calls it and trains its share,
+  // and config.ranks becomes their number; rank 0 alone writes the run directory, but the
+  // checkpoint, where each rank writes its part (checkpoint.h). `world` must outlive the trainer.
   static std::unique_ptr<Trainer> Create(const TrainConfig& config,
                                          const std::filesystem::path& run_dir,
-                                         const std::string& command = "");
+                                         const std::string& command = "",
+                                         Collective* world = nullptr);
   // Continues the run in `run_dir` from its last checkpoint; throws Error when `run_dir` is not
   // a run or its checkpoint is corrupt or does not match its config.
   // With epochs > 0 the run's budget becomes `epochs` (at least the epochs done), written back to
-  // config.json: a finished run can be extended.
-  static std::unique_ptr<Trainer> Resume(const std::filesystem::path& run_dir, int epochs = 0);
+  // config.json: a finished run can be extended. A run resumes on the number of ranks it started
+  // on (config.json "ranks"); another number is an Error naming both.
+  static std::unique_ptr<Trainer> Resume(const std::filesystem::path& run_dir, int epochs = 0,
+                                         Collective* world = nullptr);
+  // Opens the run in `run_dir` at its last checkpoint to act, evaluate and probe in this one
+  // process (`cfgail eval`, the Python module): rank 0's part for a run of several ranks, whose
+  // Train is then the Resume Error.
+  static std::unique_ptr<Trainer> Open(const std::filesystem::path& run_dir);
   // Appends {commit, command, from_epoch, blas_core} of a resumed training call to run.json's
   // "resumes". Returns a warning when the run last trained on another OpenBLAS core
-  // (nn::BlasCore: its float results differ), else "".
+  // (nn::BlasCore: its float results differ), else "". Does nothing on ranks other than 0.
   std::string RecordResume(const std::string& command);
   ~Trainer();
 
   // Trains until the config's epochs are done; with stop_after > 0, stops after that many epochs
-  // of this call. A progress line goes to stderr unless quiet.
+  // of this call. A progress line goes to stderr unless quiet (rank 0's only).
   void Train(int stop_after = 0, bool quiet = false);
 
   int EpochsDone() const;
@@ -63,6 +74,9 @@ class Trainer {
  private:
   struct Impl;
   explicit Trainer(std::unique_ptr<Impl> impl);
+  // Resume (to_train) and Open
+  static std::unique_ptr<Trainer> Load(const std::filesystem::path& run_dir, int epochs,
+                                       Collective* world, bool to_train);
   std::unique_ptr<Impl> impl_;
 };
 

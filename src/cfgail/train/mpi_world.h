@@ -1,0 +1,35 @@
+// train: the Collective (core/collective.h) over MPI, for `mpirun -np N cfgail train`: one MPI
+// session per process, joined only when mpirun (or another MPI launcher) started the process, so
+// that a plain `cfgail train` never initialises MPI.
+#pragma once
+
+#include <memory>
+
+#include "cfgail/core/collective.h"
+
+namespace cfgail::train {
+
+class MpiWorld : public Collective {
+ public:
+  // MPI_Init when an MPI launcher started this process (its environment says so), else null.
+  static std::unique_ptr<MpiWorld> JoinIfLaunched();
+  ~MpiWorld() override;  // MPI_Finalize, unless an exception is unwinding (the job is aborting)
+
+  // The world to train over: this one with several ranks, null with one (mpirun -np 1 computes
+  // exactly what a plain process computes).
+  Collective* ForTraining() { return size_ > 1 ? this : nullptr; }
+
+  int Rank() const override { return rank_; }
+  int Size() const override { return size_; }
+  void Sum(double* values, long n) override;
+  void Sum(float* values, long n) override;
+  void Broadcast(float* values, long n) override;
+  void Broadcast(std::string& text) override;
+  std::vector<std::string> Gather(const std::string& text) override;
+
+ private:
+  MpiWorld();
+  int rank_ = 0, size_ = 1;
+};
+
+}  // namespace cfgail::train
