@@ -18,8 +18,8 @@ trap 'rm -rf "$work"' EXIT
 per_epoch() {
   /usr/bin/python3 -c '
 import csv, sys
-rows = list(csv.DictReader(open(sys.argv[1])))
-print(f"{(float(rows[-1][\"wall_s\"]) - float(rows[0][\"wall_s\"])) / (len(rows) - 1):.2f}")' "$1"
+wall = [float(row["wall_s"]) for row in csv.DictReader(open(sys.argv[1]))]
+print("%.2f" % ((wall[-1] - wall[0]) / (len(wall) - 1)))' "$1"
 }
 for k in $(seq 1 "$repeats"); do
   for ranks in 1 2; do
@@ -27,7 +27,7 @@ for k in $(seq 1 "$repeats"); do
     launch=()
     [ "$ranks" -gt 1 ] && launch=(mpirun -np "$ranks")
     "${launch[@]}" "$cfgail" train --env FetchPush --method her --epochs "$epochs" --seed "$k" \
-      --run "$run" --quiet > /dev/null
+      --run "$run" --quiet > /dev/null 2> "$work/stderr.txt" || { cat "$work/stderr.txt" >&2; exit 1; }
     echo "ranks $ranks run $k: $(per_epoch "$run/progress.csv") s/epoch"
   done
 done | tee "$work/times.txt"

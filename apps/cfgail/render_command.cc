@@ -77,7 +77,7 @@ void AddRenderCommand(CLI::App& app) {
     }
     viz::CheckVideoOptions(*options);
     // the policy's test episodes and D along them
-    std::unique_ptr<train::Trainer> trainer = train::Trainer::Resume(*dir);
+    std::unique_ptr<train::Trainer> trainer = train::Trainer::Open(*dir);
     const train::TrainConfig& config = trainer->Config();
     const std::vector<data::Episode> tests = trainer->TestEpisodes(*episodes, *seed);
     std::vector<std::vector<float>> d;

@@ -4,7 +4,8 @@
   epoch) and resumed again, ends with the rows of an uninterrupted 2-rank run; the checkpoint
   holds both ranks' parts; resuming it with 1 process is a clear error naming both numbers;
 - 2 ranks: FetchReach her reaches >= 0.9 success (50 evaluation episodes) within the budget of the
-  one-process Reach learning test (3 epochs of 10 cycles).
+  one-process Reach learning test (3 epochs of 10 cycles); eval and render open the run in one
+  process.
 
 usage: mpi_train_test.py MPIRUN CFGAIL_BINARY
 """
@@ -100,6 +101,11 @@ def main():
           f" over 50 episodes (kill of rank 1 {'done' if killed else 'missed: the run ended first'})")
     if evaluated["success_rate"] < 0.9:
         sys.exit("2 ranks did not learn FetchReach")
+    # the other one-process readers of a run open a run of several ranks too
+    frames = os.path.join(root, "frames")
+    run([binary, "render", reach, "--episodes", "1", "--frames", frames])
+    if not os.listdir(frames):
+        sys.exit("cfgail render wrote no frames of a 2-rank run")
 
 
 if __name__ == "__main__":
