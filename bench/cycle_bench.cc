@@ -15,6 +15,7 @@
 #include "bench/bench.h"
 #include "bench/cycle_products.h"
 #include "cfgail/core/phase_times.h"
+#include "cfgail/env/goal_env.h"
 #include "cfgail/train/trainer.h"
 
 namespace cfgail::bench {
@@ -79,11 +80,13 @@ Json BenchCycle(const BenchOptions& options, const std::string& method,
   }
 
   // each phase beside its limit
-  const auto products = CycleProducts(config, kPushDims);
+  const int horizon = env::MakeEnv(config.env)->MaxEpisodeSteps();
+  const auto products = CycleProducts(config, kPushDims, horizon);
   ProductTimer timer(5, 0.002);
-  const double raw_step_ms = 1e3 / RawStepsPerSecond("FetchPush", 0.5);
+  const double raw_step_ms = 1e3 / RawStepsPerSecond(config.env, 0.5);
   const std::map<std::string, double> physics_steps = {
-      {"rollouts", 50.0 * config.episodes_per_cycle}, {"epoch/test_episodes", 50.0 * config.test_episodes}};
+      {"rollouts", 1.0 * horizon * config.episodes_per_cycle},
+      {"epoch/test_episodes", 1.0 * horizon * config.test_episodes}};
   const double cycle = Median(cycle_ms);
   double epoch_ms = kDefaultCycles * cycle;  // an epoch of the default config
   for (const auto& [phase, values] : phase_ms) {

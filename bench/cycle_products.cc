@@ -21,7 +21,7 @@ std::vector<Product> DdpgCriticStep(const NetShape& actor, const NetShape& criti
 }
 
 std::map<std::string, std::vector<Product>> CycleProducts(const train::TrainConfig& c,
-                                                          train::AgentDims d) {
+                                                          train::AgentDims d, int horizon) {
   using train::Method;
   const bool gail = c.method != Method::kHer, scm = c.method == Method::kCfGoalGail;
   const int sga = d.obs + d.goal + d.action;
@@ -48,11 +48,12 @@ std::map<std::string, std::vector<Product>> CycleProducts(const train::TrainConf
   };
 
   // rollouts: the actor (and for cf-goalgail the motivator's encoder) on one row per env step
-  const long steps = static_cast<long>(c.episodes_per_cycle) * 50;
+  const long steps = static_cast<long>(c.episodes_per_cycle) * horizon;
+  const long test_steps = static_cast<long>(c.test_episodes) * horizon;
   AddForward(phases["rollouts"], actor, 1, steps);
   if (scm) AddForward(phases["rollouts"], m_enc, 1, steps);
-  AddForward(phases["epoch/test_episodes"], actor, 1, 50L * c.test_episodes);
-  if (scm) AddForward(phases["epoch/test_episodes"], m_enc, 1, 50L * c.test_episodes);
+  AddForward(phases["epoch/test_episodes"], actor, 1, test_steps);
+  if (scm) AddForward(phases["epoch/test_episodes"], m_enc, 1, test_steps);
   // the policy update: eq. 9-10 by DDPG, the method's actor inputs and reward
   phases["ddpg/actor"] = times(DdpgActorStep(actor, critic, B), U);
   phases["ddpg/critic"] = times(DdpgCriticStep(actor, critic, B), U);

@@ -18,8 +18,9 @@ namespace cfgail::bench {
 std::vector<Product> DdpgActorStep(const NetShape& actor, const NetShape& critic, int64_t rows);
 std::vector<Product> DdpgCriticStep(const NetShape& actor, const NetShape& critic, int64_t rows);
 
-// phase -> its products, for every phase with products (the others, e.g. sampling, have none)
+// phase -> its products, for every phase with products (the others, e.g. sampling, have none);
+// `horizon`: the task's steps per episode (its max_episode_steps)
 std::map<std::string, std::vector<Product>> CycleProducts(const train::TrainConfig& config,
-                                                          train::AgentDims dims);
+                                                          train::AgentDims dims, int horizon);
 
 }  // namespace cfgail::bench

@@ -60,15 +60,18 @@ TEST(CycleProductsTest, FlopsOfTheDefaultCycles) {
   const train::AgentDims dims{25, 3, 4};
   train::TrainConfig her;
   her.method = train::Method::kHer;
-  auto phases = CycleProducts(her, dims);
+  auto phases = CycleProducts(her, dims, 50);
   // 40 updates of 0.7059 GFLOP, split between the actor and the critic step
   EXPECT_NEAR(Gflop(phases.at("ddpg/actor")) + Gflop(phases.at("ddpg/critic")), 40 * 0.70595,
               1e-3);
   EXPECT_FALSE(phases.count("d/loss"));
+  // the rollouts' actor forwards: one per env step, so twice as many at twice the horizon
+  EXPECT_NEAR(Gflop(CycleProducts(her, dims, 100).at("rollouts")), 2 * Gflop(phases.at("rollouts")),
+              1e-9);
 
   train::TrainConfig gail = her;
   gail.method = train::Method::kGoalGail;
-  phases = CycleProducts(gail, dims);
+  phases = CycleProducts(gail, dims, 50);
   // D (32 -> 3 x 256 -> 1) forward per row: 2 x (32*256 + 2*256*256 + 256) multiply-adds
   const double d_forward_row = 2.0 * (32 * 256 + 2 * 256 * 256 + 256) * 1e-9;
   EXPECT_NEAR(Gflop(phases.at("policy/reward")), 40 * 256 * d_forward_row, 1e-6);
@@ -78,7 +81,7 @@ TEST(CycleProductsTest, FlopsOfTheDefaultCycles) {
 
   train::TrainConfig cf = her;
   cf.method = train::Method::kCfGoalGail;
-  phases = CycleProducts(cf, dims);
+  phases = CycleProducts(cf, dims, 50);
   // the policy side holds 256 policy and 256 counterfactual rows, so 512 interpolates
   EXPECT_NEAR(Gflop(phases.at("d/loss")), 20 * 768 * d_forward_row, 1e-6);
   EXPECT_NEAR(Gflop(phases.at("d/grad_penalty")), 20 * 512 * 2 * d_forward_row, 1e-6);
