@@ -46,10 +46,13 @@ Json FileHashes(const fs::path& dir) {
   return hashes;
 }
 
+// the folder of rank r > 0's part inside a checkpoint
+std::string PartName(int rank) { return "rank-" + std::to_string(rank); }
+
 // the part of a checkpoint folder that rank `rank` writes and reads: the folder itself for rank 0,
 // its rank-<r>/ for the others
 fs::path PartOf(const fs::path& checkpoint, int rank) {
-  return rank == 0 ? checkpoint : checkpoint / ("rank-" + std::to_string(rank));
+  return rank == 0 ? checkpoint : checkpoint / PartName(rank);
 }
 
 // every file of rank `rank`'s part that state.json names has its hash (checkpoints from before
@@ -57,7 +60,7 @@ fs::path PartOf(const fs::path& checkpoint, int rank) {
 void CheckFileHashes(const Json& state, const fs::path& dir, int rank, const std::string& where) {
   if (!state.contains("files")) return;
   const Json files = JsonGet<Json>(state, "files", where);
-  const std::string prefix = rank == 0 ? "" : "rank-" + std::to_string(rank) + "/";
+  const std::string prefix = rank == 0 ? "" : PartName(rank) + "/";
   for (const auto& [name, hash] : files.items()) {
     const bool in_part = rank == 0 ? name.find('/') == std::string::npos : name.rfind(prefix, 0) == 0;
     if (!in_part) continue;

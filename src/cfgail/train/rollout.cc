@@ -94,11 +94,14 @@ data::DatasetInfo DatasetInfoFor(const env::GoalEnv& env, const std::string& alg
   return info;
 }
 
+long Successes(const std::vector<data::Episode>& episodes) {
+  return std::count_if(episodes.begin(), episodes.end(),
+                       [](const data::Episode& e) { return e.FinalSuccess(); });
+}
+
 double SuccessRate(const std::vector<data::Episode>& episodes) {
   if (episodes.empty()) return 0.0;
-  const auto successes = std::count_if(episodes.begin(), episodes.end(),
-                                       [](const data::Episode& e) { return e.FinalSuccess(); });
-  return static_cast<double>(successes) / static_cast<double>(episodes.size());
+  return static_cast<double>(Successes(episodes)) / static_cast<double>(episodes.size());
 }
 
 ExplorationPolicy::ExplorationPolicy(expert::Policy& base, double noise_eps, double random_eps,

@@ -41,6 +41,8 @@ void StoreEpisode(const data::Episode& episode, rl::ReplayBuffer& buffer);
 data::DatasetInfo DatasetInfoFor(const env::GoalEnv& env, const std::string& algorithm);
 
 // Share of episodes whose final observation is a success.
+// How many of `episodes` end in success.
+long Successes(const std::vector<data::Episode>& episodes);
 double SuccessRate(const std::vector<data::Episode>& episodes);
 
 // Exploration of baselines HER: with probability random_eps a uniform random action, otherwise

@@ -170,10 +170,8 @@ struct Trainer::Impl : RunState {
         if (RankOwns(i, world)) tests.push_back(RunEpisode(*env, agent->Policy(), SplitSeed(seed, i)));
       }
     }
-    const auto successes = std::count_if(tests.begin(), tests.end(),
-                                         [](const data::Episode& e) { return e.FinalSuccess(); });
     row["test/success_rate"] =
-        SumOverRanks(static_cast<double>(successes), world) / config.test_episodes;
+        SumOverRanks(static_cast<double>(Successes(tests)), world) / config.test_episodes;
     if (!expert_buffer || rank != 0) return;
     ScopedPhase phase("epoch/probes");
     const RewardSamples samples =
