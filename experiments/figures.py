@@ -29,17 +29,20 @@ into FIGURES_DIR (default RESULTS_DIR/figures), each PNG with a CSV of what it p
 and SUMMARY.md (default RESULTS_DIR/SUMMARY.md) with one table per task and demo count, one of the
 paper's claims (Fig. 4-7 and the expert as counterfactual source: both sides' numbers, Welch's and
 the paired test by seed, the confidence interval of the difference, the smallest detectable
-difference, a verdict), one of bf16 against float32 where runs with `--set bf16=true` ran, one of D at the end of the evaluation episodes, successful and failed by
-how far from the goal they end, where the runs have eval_rewards, and one of the goal probe, where
-they have it; and per task one of the goal probe of D refitted on finished runs' buffers (folders
-with a refit.json from `cfgail refit-d`, e.g. results/refit-d/).
+difference, a verdict), one of the runs trained on towards convergence (whether each curve still
+rises over its last 30 epochs, and whether their first epochs repeat the usual runs of their
+seeds), one of bf16 against float32 where runs with `--set bf16=true` ran, one of D at the end of
+the evaluation episodes, successful and failed by how far from the goal they end, where the runs
+have eval_rewards, and one of the goal probe, where they have it; and per task one of the goal
+probe of D refitted on finished runs' buffers (folders with a refit.json from `cfgail refit-d`,
+e.g. results/refit-d/).
 Running it twice gives the same files.
 """
 import argparse
 import os
 import sys
 
-from figlib import claims, curves, demos, episodes, precision, probe, refits, rewards
+from figlib import claims, convergence, curves, demos, episodes, precision, probe, refits, rewards
 from figlib.runs import find_runs, group_runs, ordered
 from summarise import summary_lines
 
@@ -87,7 +90,7 @@ def main():
     made = []
     for task, by_demos in sorted(group_runs(runs).items()):
         summary += summary_tables(task, by_demos) + claims.claim_lines(task, by_demos) + \
-            precision.bf16_lines(task, by_demos) + \
+            convergence.convergence_lines(task, by_demos) + precision.bf16_lines(task, by_demos) + \
             episodes.end_reward_lines(task, by_demos) + probe.goal_probe_lines(task, by_demos)
         slug = task.replace("Fetch", "").lower()
         for stem, draw in FIGURES:

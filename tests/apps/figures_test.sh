@@ -33,6 +33,12 @@ near(test.high, 0.2 + t975 * se)
 near(test.detectable, (t975 + t80) * se)
 near(mean_std([0.4, 0.6])[1], math.sqrt(0.02))
 assert math.isnan(mean_std([0.4])[1])
+# a curve's verdict from its runs' rises: across 0 flat, above rising, below falling
+from figlib.convergence import flat_verdict
+assert flat_verdict(paired([0.1, -0.1, 0.05], [0, 0, 0])) == "flat: no rise shown"
+assert flat_verdict(paired([0.3, 0.5, 0.4], [0, 0, 0])) == "still rising"
+assert flat_verdict(paired([-0.3, -0.5, -0.4], [0, 0, 0])) == "falling"
+assert flat_verdict(None) == "too few runs"
 PY
 
 # summarise.py: two runs per group, 3 epochs of 1,000 env steps and 10 minutes
@@ -140,14 +146,21 @@ refit() {  # dir, relabel_p, accuracy, D with the far goal, demos probed[, misma
 refit a 0 0.9 0.1 1; refit b 0 0.7 0.3 1; refit c 0.8 1.0 0.5 2 0.5
 # runs trained for longer than their method's others (4 epochs of 1,000 steps): their own curve
 # figure, and a point of their own in Fig. 7 (evaluated 0.6 and 0.8 for goalgail)
+# goalgail's rise 0.2 per epoch (test success 0.2, 0.4, 0.6, 0.8); cf-goalgail's first 2 epochs
+# are those of its 2-epoch runs but for the wall time, then 0.6 and 0.8
 longer() {  # dir, method, seed, eval success
   local d="$work/results/$1"
   mkdir -p "$d"
   echo "{\"env\": \"FetchPush\", \"method\": \"$2\", \"num_demos\": 10, \"seed\": $3," \
        "\"epochs\": 4, \"reward\": \"log-d\", \"cf_source\": \"policy\", \"cf_sigma\": 0.05}" \
     > "$d/config.json"
-  { echo "epoch,env_steps,wall_s,test/success_rate"
-    for e in 1 2 3 4; do echo "$e,${e}000,60,0.$((e * 2))"; done; } > "$d/progress.csv"
+  if [ "$2" = goalgail ]; then
+    { echo "epoch,env_steps,wall_s,test/success_rate"
+      for e in 1 2 3 4; do echo "$e,${e}000,60,0.$((e * 2))"; done; } > "$d/progress.csv"
+  else
+    sed -e 's/^\(.,.000\),[0-9]*,/\1,99,/' "$work/results/cf-goalgail/push-s$3/progress.csv" > "$d/progress.csv"
+    { echo "3,3000,180,0.6,0.4,0.6,1.2"; echo "4,4000,240,0.8,0.4,0.6,1.2"; } >> "$d/progress.csv"
+  fi
   echo "{\"epoch\": 4, \"episodes\": 100, \"success_rate\": $4}" > "$d/eval.json"
 }
 longer goalgail/push-converge-s0 goalgail 0 0.6; longer goalgail/push-converge-s1 goalgail 1 0.8
@@ -188,6 +201,13 @@ grep -q "| cf_source=expert ahead of cf-goalgail cf_source=policy in final succe
 # Fig. 7's decline: one seed at 5 demos, so no test; the longer runs' claim
 grep -q "| Fig. 7: cf-goalgail declines less from 10 to 5 demos | .* | too few runs |" "$summary"
 grep -q "| Fig. 7 at convergence: cf-goalgail ahead at 10 demos after 4 epochs | .* | cf-goalgail epochs=4: 0.900 +- 0.000 (2) | goalgail epochs=4: 0.700 +- 0.141 (2) |" "$summary"
+# towards convergence: goalgail's rise over its 4 epochs 0.6 in both runs, and its first epochs
+# (0.2, 0.4) differ from its 2-epoch runs' (0.1, 0.4 and 0.1, 0.6) by up to 0.2; cf-goalgail's
+# rises (slopes of 0.1, 0.8, 0.6, 0.8 and 0.1, 1.0, 0.6, 0.8: 0.19 and 0.17 per epoch) 0.57 and
+# 0.51, mean 0.54, sample std 0.042, interval 0.54 +- 12.706 x 0.03; its first epochs identical
+grep -q "^### FetchPush, 10 demos: towards convergence" "$summary"
+grep -q "| goalgail epochs=4 | 2 | 4 | 4 | 0.600 +- 0.000 | \[+0.600, +0.600\] | still rising | 0 of 2 identical (largest difference 0.2) |" "$summary"
+grep -q "| cf-goalgail epochs=4 | 2 | 4 | 4 | 0.540 +- 0.042 | \[+0.159, +0.921\] | still rising | 2 of 2 identical |" "$summary"
 grep -q "^## FetchPush, 5 demos" "$summary"
 for f in fig4_push fig5_push fig6_push fig7_push cf_quality_push ablation_push converge_push; do
   [ -s "$work/results/figures/$f.png" ] && [ -s "$work/results/figures/$f.csv" ] ||
