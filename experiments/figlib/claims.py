@@ -157,6 +157,11 @@ def claim_lines(task, by_demos):
                 rows += comparison_rows(source, other, [
                     (f"cf_source=expert ahead of {other[0]} in final success", 1, final_measure),
                     (f"cf_source=expert ahead of {other[0]} in learning speed", 1, auc_measure)])
+        # Fig. 5's claim with the counterfactuals made from expert tuples
+        if gg[1]:
+            rows += comparison_rows(source, gg, [
+                ("Fig. 5 with cf_source=expert: counterfactuals pull D on expert data down", -1,
+                 expert_d_measure)])
     if not rows:
         return []
     return [f"### {task}: the paper's claims", "",

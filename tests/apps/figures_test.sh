@@ -198,6 +198,8 @@ grep -q "| Fig. 5: .* | mean D on expert samples, epoch 2 | cf-goalgail: 0.600 +
 # (0.7, 0.8): differences 0.2 and 0, t = 1: p = 0.5
 grep -q "| cf_source=expert ahead of goalgail in final success | evaluated success (100 episodes) | cf-goalgail cf_source=expert: 0.850 +- 0.071 (2) | goalgail: 0.450 +- 0.071 (2) | +0.400 \[-0.871, +1.671\] (paired, 2 seeds) | 0.156 | .* | 1.408 | not shown (80% power only for a difference of 1.408 or more) |" "$summary"
 grep -q "| cf_source=expert ahead of cf-goalgail cf_source=policy in final success | .* | +0.100 \[-1.171, +1.371\] (paired, 2 seeds) | 0.500 |" "$summary"
+# Fig. 5's claim with the expert source: its D on expert samples (0.5, 0.7) against goalgail's
+grep -q "| Fig. 5 with cf_source=expert: .* | mean D on expert samples, epoch 2 | cf-goalgail cf_source=expert: 0.600 +- 0.000 (2) | goalgail: 0.850 +- 0.000 (2) | -0.250 \[-0.250, -0.250\] (paired, 2 seeds) | .* | holds |" "$summary"
 # Fig. 7's decline: one seed at 5 demos, so no test; the longer runs' claim
 grep -q "| Fig. 7: cf-goalgail declines less from 10 to 5 demos | .* | too few runs |" "$summary"
 grep -q "| Fig. 7 at convergence: cf-goalgail ahead at 10 demos after 4 epochs | .* | cf-goalgail epochs=4: 0.900 +- 0.000 (2) | goalgail epochs=4: 0.700 +- 0.141 (2) |" "$summary"
