@@ -26,6 +26,8 @@ into FIGURES_DIR (default RESULTS_DIR/figures), each PNG with a CSV of what it p
                        against the number of demos, when several counts have a probe
   converge_<task>.png  test success of the 10-demo runs that differ from their method's usual
                        runs in the number of epochs alone (trained on towards convergence)
+  bf16_<task>.png      test success of each imitation method's 10-demo runs in float32 and with
+                       `--set bf16=true`, where both ran
 and SUMMARY.md (default RESULTS_DIR/SUMMARY.md) with one table per task and demo count, one of the
 paper's claims (Fig. 4-7 and the expert as counterfactual source: both sides' numbers, Welch's and
 the paired test by seed, the confidence interval of the difference, the smallest detectable
@@ -50,7 +52,8 @@ from summarise import summary_lines
 FIGURES = [("fig4", curves.figure_4), ("fig5", rewards.figure_5), ("fig6", episodes.figure_6),
            ("fig7", demos.figure_7), ("cf_quality", curves.figure_cf_quality),
            ("ablation", curves.figure_ablation), ("goal_probe", probe.figure_goal_probe),
-           ("goal_probe_demos", probe.figure_goal_probe_demos), ("converge", curves.figure_converge)]
+           ("goal_probe_demos", probe.figure_goal_probe_demos),
+           ("converge", curves.figure_converge), ("bf16", precision.figure_bf16)]
 
 
 def summary_tables(task, by_demos):

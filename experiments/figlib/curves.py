@@ -5,7 +5,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from figlib.runs import IMITATION, curve_groups, longer_groups, ordered  # noqa: E402
+from figlib.runs import BF16, IMITATION, curve_groups, longer_groups, ordered  # noqa: E402
 from plot_curves import plot_groups, read_progress, save_figure  # noqa: E402
 
 # the test success column of progress.csv and its name on an axis
@@ -59,10 +59,11 @@ def success_figure(groups, title, out):
 
 def figure_ablation(task, by_demos, out):
     """Variants of the imitation methods beside their defaults, 10 demos (the runs trained for
-    longer have their own figure)."""
+    longer and the bf16 runs have figures of their own)."""
     labels = by_demos.get(10, {})
     longer = dict(longer_groups(by_demos, 10))
-    variants = [l for l in labels if l.diffs and l.method in IMITATION and l not in longer]
+    variants = [l for l in labels if l.diffs and l.method in IMITATION and l not in longer
+                and l.diffs != BF16]
     if not variants:
         return False
     groups = [(l, labels[l]) for l in ordered(labels) if l in variants or l in IMITATION]

@@ -1,15 +1,12 @@
 """bf16 against float32: per method, the runs with every network's hidden-layer products in
 bfloat16 (`--set bf16=true`) beside the method's float32 runs of the same seeds (same demos and
-evaluation goals), paired by seed: final success, learning speed and wall time."""
-import json
-
+evaluation goals), paired by seed: final success, learning speed and wall time, and their
+learning curves."""
 from figlib.claims import auc_measure, claim_row, final_measure
+from figlib.curves import success_figure
+from figlib.runs import BF16, IMITATION
 from figlib.stats import ALPHA, POWER
 from plot_curves import read_progress
-
-# the keys `bf16=true` sets
-BF16 = {"ddpg.bf16_matmul": json.dumps(True), "discriminator.bf16_matmul": json.dumps(True),
-        "scm.bf16_matmul": json.dumps(True)}
 
 
 def wall_measure(a, b):
@@ -46,3 +43,18 @@ def bf16_lines(task, by_demos):
             f"| claim | measure | first | second | difference, {1 - ALPHA:.0%} CI | paired p | "
             "Welch p | detectable | verdict |",
             "|---|---|---|---|---|---|---|---|---|"] + rows + [""]
+
+
+def figure_bf16(task, by_demos, out):
+    """Test success of each imitation method's 10-demo runs in float32 and in bf16, where both
+    ran."""
+    labels = by_demos.get(10, {})
+    groups = []
+    for method in IMITATION:
+        base = [runs for l, runs in labels.items() if l.method == method and not l.diffs]
+        bf16 = [runs for l, runs in labels.items() if l.method == method and l.diffs == BF16]
+        if base and bf16:
+            groups += [(f"{method} float32", base[0]), (f"{method} bf16", bf16[0])]
+    if not groups:
+        return False
+    return success_figure(groups, f"{task}, 10 demos: float32 and bf16=true", out)

@@ -69,6 +69,12 @@ class Label(str):
         return label
 
 
+# the config keys `--set bf16=true` sets: a group differing in exactly these is the bf16 twin of
+# its method's usual runs
+BF16 = {"ddpg.bf16_matmul": json.dumps(True), "discriminator.bf16_matmul": json.dumps(True),
+        "scm.bf16_matmul": json.dumps(True)}
+
+
 # config keys that place a run rather than make it a variant: the groups' other dimensions
 # (task, method, number of demos), its seed and its demos folder
 PLACE_KEYS = {"env", "method", "num_demos", "seed", "demos"}

@@ -211,10 +211,16 @@ grep -q "^### FetchPush, 10 demos: towards convergence" "$summary"
 grep -q "| goalgail epochs=4 | 2 | 4 | 4 | 0.600 +- 0.000 | \[+0.600, +0.600\] | still rising | 0 of 2 identical (largest difference 0.2) |" "$summary"
 grep -q "| cf-goalgail epochs=4 | 2 | 4 | 4 | 0.540 +- 0.042 | \[+0.159, +0.921\] | still rising | 2 of 2 identical |" "$summary"
 grep -q "^## FetchPush, 5 demos" "$summary"
-for f in fig4_push fig5_push fig6_push fig7_push cf_quality_push ablation_push converge_push; do
+for f in fig4_push fig5_push fig6_push fig7_push cf_quality_push ablation_push converge_push bf16_push; do
   [ -s "$work/results/figures/$f.png" ] && [ -s "$work/results/figures/$f.csv" ] ||
     { echo "figures: $f.png/.csv missing" >&2; exit 1; }
 done
+# the bf16 runs in a figure of their own beside their float32 twins, not among the ablations
+grep -q "^goalgail bf16,2000,0.5,0.0" "$work/results/figures/bf16_push.csv"
+grep -q "^goalgail float32,2000,0.5,0.141421" "$work/results/figures/bf16_push.csv"
+if grep -q "bf16" "$work/results/figures/ablation_push.csv"; then
+  echo "figures: the bf16 runs among the ablations" >&2; exit 1
+fi
 # Fig. 5 from samples.csv.gz: goalgail's expert samples at epoch 2, 0.8 and 0.9 in both runs,
 # put half of the density in the bin of width 0.04 from 0.88: 0.5 / 0.04 = 12.5
 grep -q $'^goalgail,2,expert,0.88,12.5\r$' "$work/results/figures/fig5_push.csv"
