@@ -21,7 +21,8 @@ for method in goalgail cf-goalgail; do
     for bf16 in false true; do
       run="$work/$method-$bf16-$i"
       "$cfgail" train --env FetchPush --method "$method" --seed "$seed" --epochs "$epochs" \
-        --demos "$demos" --run "$run" --set "bf16=$bf16" --quiet > /dev/null
+        --demos "$demos" --run "$run" --set "bf16=$bf16" --quiet > "$run.log" 2>&1 ||
+        { echo "bf16_timing: $method bf16=$bf16 failed:" >&2; tail -5 "$run.log" >&2; exit 1; }
     done
   done
   /usr/bin/python3 - "$work" "$method" "$repeats" "$seed" <<'PY'
