@@ -1,8 +1,10 @@
 """The paper's claims, one table row each: our numbers on both sides (mean +- sample std, runs),
-Welch's test and the paired test by seed (runs of two methods with one seed share their demos
-and evaluation goals), the confidence interval of the mean difference, the smallest difference
-the seeds detect with the power stats.POWER, and a verdict."""
+Welch's test and the paired test by seed (runs of one seed share their evaluation goals, and
+their demos where both recorded them the same way: demos_source), the confidence interval of the
+mean difference, the smallest difference the seeds detect with the power stats.POWER, and a
+verdict."""
 import json
+import os
 
 import numpy as np
 
@@ -78,6 +80,19 @@ def seed_pairs(runs_a, a, runs_b, b):
     return [seeds_a[s] for s in common], [seeds_b[s] for s in common]
 
 
+def demos_source(run):
+    """Where a run's demos came from: 'train' when `cfgail train` recorded them itself (from the
+    run seed's demo stream), else the dataset's folder name (`cfgail demos --seed S` records
+    another stream than `train --seed S` does, so the two differ)."""
+    return os.path.basename(os.path.normpath(read_config(run).get("demos") or "")) or "train"
+
+
+def other_demos(runs_a, runs_b):
+    """How many seeds both sides have whose two runs trained on different demos."""
+    a, b = by_seed({r: r for r in runs_a}), by_seed({r: r for r in runs_b})
+    return sum(demos_source(a[s]) != demos_source(b[s]) for s in set(a) & set(b))
+
+
 def row_text(claim, measure, first, second, tests, sign):
     """A table row: first and second are (name, values); tests is (the test the verdict reads,
     what it is, the paired test or None, Welch's or None)."""
@@ -95,15 +110,17 @@ def row_text(claim, measure, first, second, tests, sign):
 def claim_row(claim, sign, values, groups):
     """The row of a claim that group A is above (sign +1) or below (-1) group B: values is (A's
     values, B's values, measure), in the order of the runs of groups ([(label, runs)] of A and
-    B); the verdict reads the paired test by seed where two seeds or more are on both sides, else
-    Welch's."""
+    B); the verdict reads the paired test by seed where two seeds or more are on both sides (the
+    pairs whose runs trained on different demos counted in its name), else Welch's."""
     (label_a, runs_a), (label_b, runs_b) = groups
     a, b, measure = values
     welch_test = welch(a, b)
     pairs = seed_pairs(runs_a, a, runs_b, b)
     paired_test = paired(*pairs)
-    tests = (paired_test, f"paired, {len(pairs[0])} seeds", paired_test, welch_test) \
-        if paired_test else (welch_test, "Welch", None, welch_test)
+    differ = other_demos(runs_a, runs_b)
+    kind = f"paired, {len(pairs[0])} seeds" + (f", {differ} on other demos" if differ else "")
+    tests = (paired_test, kind, paired_test, welch_test) if paired_test else \
+        (welch_test, "Welch", None, welch_test)
     return row_text(claim, measure, (label_a, a), (label_b, b), tests, sign)
 
 
@@ -168,7 +185,9 @@ def claim_lines(task, by_demos):
             f"Each row: a claim, the measure per run, both sides' mean +- sample std (runs), the "
             f"mean difference (first minus second) with its {1 - ALPHA:.0%} confidence interval "
             f"from Student's t (paired by seed where both sides have two seeds or more, else "
-            f"Welch's), the paired and Welch's two-sided p, the smallest true difference that test "
+            f"Welch's; a seed's two runs share their evaluation goals, and their demos unless the "
+            f"interval's note counts them 'on other demos': the demos `cfgail train` records "
+            f"itself and those of `cfgail demos --seed` come from different streams), the paired and Welch's two-sided p, the smallest true difference that test "
             f"detects with {POWER:.0%} power at level {ALPHA:g} (normal approximation of the "
             f"noncentral t: (t_{{{1 - ALPHA / 2:g}}} + t_{{{POWER:g}}}) x standard error; a little "
             f"optimistic at 3 seeds) and the verdict (holds: the interval lies on the claimed "

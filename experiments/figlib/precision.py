@@ -1,6 +1,6 @@
 """bf16 against float32: per method, the runs with every network's hidden-layer products in
-bfloat16 (`--set bf16=true`) beside the method's float32 runs of the same seeds (same demos and
-evaluation goals), paired by seed: final success, learning speed and wall time, and their
+bfloat16 (`--set bf16=true`) beside the method's float32 runs of the same seeds (same evaluation
+goals; the table says how many pairs trained on different demos), paired by seed: final success, learning speed and wall time, and their
 learning curves."""
 from figlib.claims import auc_measure, claim_row, final_measure
 from figlib.curves import success_figure

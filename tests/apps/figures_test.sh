@@ -121,8 +121,10 @@ run cf-goalgail/push-s0 cf-goalgail 10 0 0.8 0.70; run cf-goalgail/push-s1 cf-go
 # method, a key nested as newer runs write it (scm.cf_sigma) being the same as the top-level one
 run cf-goalgail/push-sigma0.1-s0 cf-goalgail 10 0 0.5 0.50 '"cf_source": "policy", "cf_sigma": 0.1'
 run cf-goalgail/push-sigma0.1-s1 cf-goalgail 10 1 0.5 0.50 '"scm": {"cf_source": "policy", "cf_sigma": 0.1}'
-run cf-goalgail/push-source-expert-s0 cf-goalgail 10 0 0.9 0.90 '"scm": {"cf_source": "expert", "cf_sigma": 0.05}'
-run cf-goalgail/push-source-expert-s1 cf-goalgail 10 1 0.8 0.80 '"scm": {"cf_source": "expert", "cf_sigma": 0.05}'
+# (the source runs on datasets of `cfgail demos`, the others on the demos train recorded: pairs
+# on other demos)
+run cf-goalgail/push-source-expert-s0 cf-goalgail 10 0 0.9 0.90 '"demos": "runs/demos/FetchPush-10-s0", "scm": {"cf_source": "expert", "cf_sigma": 0.05}'
+run cf-goalgail/push-source-expert-s1 cf-goalgail 10 1 0.8 0.80 '"demos": "runs/demos/FetchPush-10-s1/", "scm": {"cf_source": "expert", "cf_sigma": 0.05}'
 # bf16=true runs of goalgail (evaluated 0.45 twice against float32's 0.40 and 0.50 of the same
 # seeds: paired differences +0.05 and -0.05)
 bf16='"cf_source": "policy", "cf_sigma": 0.05, "ddpg": {"bf16_matmul": true}, "discriminator": {"bf16_matmul": true}, "scm": {"bf16_matmul": true}'
@@ -196,10 +198,10 @@ grep -q "| Fig. 5: .* | mean D on expert samples, epoch 2 | cf-goalgail: 0.600 +
 # mean 0.4, se 0.1, t = 4 on 1 df: p = 1 - 2 atan(4) / pi = 0.156; interval 0.4 +- 12.706 x 0.1;
 # detectable (12.706 + t(0.8, 1) = tan(0.3 pi) = 1.376) x 0.1 = 1.408; against cf_source=policy
 # (0.7, 0.8): differences 0.2 and 0, t = 1: p = 0.5
-grep -q "| cf_source=expert ahead of goalgail in final success | evaluated success (100 episodes) | cf-goalgail cf_source=expert: 0.850 +- 0.071 (2) | goalgail: 0.450 +- 0.071 (2) | +0.400 \[-0.871, +1.671\] (paired, 2 seeds) | 0.156 | .* | 1.408 | not shown (80% power only for a difference of 1.408 or more) |" "$summary"
-grep -q "| cf_source=expert ahead of cf-goalgail cf_source=policy in final success | .* | +0.100 \[-1.171, +1.371\] (paired, 2 seeds) | 0.500 |" "$summary"
+grep -q "| cf_source=expert ahead of goalgail in final success | evaluated success (100 episodes) | cf-goalgail cf_source=expert: 0.850 +- 0.071 (2) | goalgail: 0.450 +- 0.071 (2) | +0.400 \[-0.871, +1.671\] (paired, 2 seeds, 2 on other demos) | 0.156 | .* | 1.408 | not shown (80% power only for a difference of 1.408 or more) |" "$summary"
+grep -q "| cf_source=expert ahead of cf-goalgail cf_source=policy in final success | .* | +0.100 \[-1.171, +1.371\] (paired, 2 seeds, 2 on other demos) | 0.500 |" "$summary"
 # Fig. 5's claim with the expert source: its D on expert samples (0.5, 0.7) against goalgail's
-grep -q "| Fig. 5 with cf_source=expert: .* | mean D on expert samples, epoch 2 | cf-goalgail cf_source=expert: 0.600 +- 0.000 (2) | goalgail: 0.850 +- 0.000 (2) | -0.250 \[-0.250, -0.250\] (paired, 2 seeds) | .* | holds |" "$summary"
+grep -q "| Fig. 5 with cf_source=expert: .* | mean D on expert samples, epoch 2 | cf-goalgail cf_source=expert: 0.600 +- 0.000 (2) | goalgail: 0.850 +- 0.000 (2) | -0.250 \[-0.250, -0.250\] (paired, 2 seeds, 2 on other demos) | .* | holds |" "$summary"
 # Fig. 7's decline: one seed at 5 demos, so no test; the longer runs' claim
 grep -q "| Fig. 7: cf-goalgail declines less from 10 to 5 demos | .* | too few runs |" "$summary"
 grep -q "| Fig. 7 at convergence: cf-goalgail ahead at 10 demos after 4 epochs | .* | cf-goalgail epochs=4: 0.900 +- 0.000 (2) | goalgail epochs=4: 0.700 +- 0.141 (2) |" "$summary"
