@@ -165,20 +165,9 @@ def claim_lines(task, by_demos):
         rows += comparison_rows(longer["cf-goalgail"], longer["goalgail"], [
             (f"Fig. 7 at convergence: cf-goalgail ahead at 10 demos after "
              f"{longer['cf-goalgail'][0].diffs['epochs']} epochs", 1, final_measure)])
-    # the expert demonstrations as counterfactual source (section 4.2's text)
-    expert = [(l, runs) for l, runs in by_demos.get(10, {}).items()
-              if l.method == "cf-goalgail" and l.diffs == {"cf_source": json.dumps("expert")}]
-    for source in expert:
-        for other in (gg, ("cf-goalgail cf_source=policy", cf[1])):
-            if other[1]:
-                rows += comparison_rows(source, other, [
-                    (f"cf_source=expert ahead of {other[0]} in final success", 1, final_measure),
-                    (f"cf_source=expert ahead of {other[0]} in learning speed", 1, auc_measure)])
-        # Fig. 5's claim with the counterfactuals made from expert tuples
-        if gg[1]:
-            rows += comparison_rows(source, gg, [
-                ("Fig. 5 with cf_source=expert: counterfactuals pull D on expert data down", -1,
-                 expert_d_measure)])
+    # the expert demonstrations as counterfactual source (section 4.2's text), at every count
+    for count in sorted(base):
+        rows += expert_source_rows(by_demos.get(count, {}), base[count], count)
     if not rows:
         return []
     return [f"### {task}: the paper's claims", "",
@@ -195,6 +184,31 @@ def claim_lines(task, by_demos):
             f"| claim | measure | first | second | difference, {1 - ALPHA:.0%} CI | paired p | "
             "Welch p | detectable | verdict |",
             "|---|---|---|---|---|---|---|---|---|"] + rows + [""]
+
+
+def expert_source_rows(labels, methods, count):
+    """Rows of cf_source=expert (section 4.2's text) against goalgail and cf_source=policy at
+    `count` demos: final success and learning speed, and Fig. 5's claim against goalgail;
+    labels are the count's groups, methods its base groups by method."""
+    expert = [(l, runs) for l, runs in labels.items()
+              if l.method == "cf-goalgail" and l.diffs == {"cf_source": json.dumps("expert")}]
+    at = "" if count == 10 else f" at {count} demos"
+    gg = ("goalgail", methods.get("goalgail"))
+    rows = []
+    for source in expert:
+        for other in (gg, ("cf-goalgail cf_source=policy", methods.get("cf-goalgail"))):
+            if other[1]:
+                rows += comparison_rows(source, other, [
+                    (f"cf_source=expert ahead of {other[0]}{at} in final success", 1,
+                     final_measure),
+                    (f"cf_source=expert ahead of {other[0]}{at} in learning speed", 1,
+                     auc_measure)])
+        # Fig. 5's claim with the counterfactuals made from expert tuples
+        if gg[1]:
+            rows += comparison_rows(source, gg, [
+                (f"Fig. 5 with cf_source=expert{at}: counterfactuals pull D on expert data down",
+                 -1, expert_d_measure)])
+    return rows
 
 
 def decline_claim(base, low, high):

@@ -132,6 +132,7 @@ run goalgail/push-bf16-s0 goalgail 10 0 0.5 0.45 "$bf16"; run goalgail/push-bf16
 run her/push-s0 her 10 0 0.2 0.10
 run goalgail/push-d5-s0 goalgail 5 0 0.3 0.30
 run cf-goalgail/push-d5-s0 cf-goalgail 5 0 0.5 0.50
+run cf-goalgail/push-d5-source-expert-s0 cf-goalgail 5 0 0.7 0.70 '"scm": {"cf_source": "expert", "cf_sigma": 0.05}'
 # refits of D (`cfgail refit-d`): two 10-demo goalgail ones with relabel_p 0 (own goal 0.9, the
 # goal 0.4 away 0.1 and 0.3: falls 0.8 and 0.6), written before D had mismatch_p (so 0), and one
 # of a 5-demo run's with mismatch_p 0.5, probing 2 demos
@@ -202,6 +203,8 @@ grep -q "| cf_source=expert ahead of goalgail in final success | evaluated succe
 grep -q "| cf_source=expert ahead of cf-goalgail cf_source=policy in final success | .* | +0.100 \[-1.171, +1.371\] (paired, 2 seeds, 2 on other demos) | 0.500 |" "$summary"
 # Fig. 5's claim with the expert source: its D on expert samples (0.5, 0.7) against goalgail's
 grep -q "| Fig. 5 with cf_source=expert: .* | mean D on expert samples, epoch 2 | cf-goalgail cf_source=expert: 0.600 +- 0.000 (2) | goalgail: 0.850 +- 0.000 (2) | -0.250 \[-0.250, -0.250\] (paired, 2 seeds, 2 on other demos) | .* | holds |" "$summary"
+# the expert source at 5 demos too, named by its count (one seed: no test)
+grep -q "| cf_source=expert ahead of goalgail at 5 demos in final success | evaluated success (100 episodes) | cf-goalgail cf_source=expert: 0.700 (1) | goalgail: 0.300 (1) | - | - | - | - | too few runs |" "$summary"
 # Fig. 7's decline: one seed at 5 demos, so no test; the longer runs' claim
 grep -q "| Fig. 7: cf-goalgail declines less from 10 to 5 demos | .* | too few runs |" "$summary"
 grep -q "| Fig. 7 at convergence: cf-goalgail ahead at 10 demos after 4 epochs | .* | cf-goalgail epochs=4: 0.900 +- 0.000 (2) | goalgail epochs=4: 0.700 +- 0.141 (2) |" "$summary"
