@@ -26,13 +26,13 @@ for method in goalgail cf-goalgail; do
     done
   done
   /usr/bin/python3 - "$work" "$method" "$repeats" "$seed" <<'PY'
-import csv, os, statistics, sys
+import os, statistics, sys
+sys.path.insert(0, "experiments")
+from figlib.convergence import start_difference
+from plot_curves import read_progress
 work, method, repeats, seed = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4]
-def rows(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
 def per_epoch(run):
-    wall = [float(r["wall_s"]) for r in rows(os.path.join(run, "progress.csv"))]
+    wall = [row["wall_s"] for row in read_progress(run)]
     return statistics.median(b - a for a, b in zip(wall, wall[1:]))
 medians = {}
 for bf16 in ("false", "true"):
@@ -40,17 +40,13 @@ for bf16 in ("false", "true"):
     times = [per_epoch(r) for r in runs]
     medians[bf16] = statistics.median(times)
     print(f"{method} bf16={bf16}: " + " / ".join(f"{t:.1f}" for t in times) + " s per epoch")
-    # the float32 runs against the committed run of the seed
-    committed = f"results/{method}/FetchPush-10demos-s{seed}/progress.csv"
-    if bf16 == "false" and os.path.exists(committed):
-        timing = {"wall_s", "time/updates_per_s"}
-        theirs = rows(committed)
+    # the float32 runs against the first epochs of the committed run of the seed
+    committed = f"results/{method}/FetchPush-10demos-s{seed}"
+    if bf16 == "false" and os.path.exists(os.path.join(committed, "progress.csv")):
         for run in runs:
-            mine = rows(os.path.join(run, "progress.csv"))
-            same = all(a[k] == b.get(k) for a, b in zip(mine, theirs)
-                       for k in a if k not in timing)
-            print(f"  {os.path.basename(run)}: its {len(mine)} epochs "
-                  f"{'repeat' if same else 'differ from'} {committed}")
+            same = start_difference(committed, run) == 0
+            print(f"  {os.path.basename(run)}: its {len(read_progress(run))} epochs "
+                  f"{'repeat' if same else 'differ from'} {committed}/progress.csv")
 print(f"{method}: bf16 takes {medians['true'] / medians['false']:.2f}x float32's time per epoch")
 PY
 done

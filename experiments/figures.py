@@ -93,8 +93,9 @@ def main():
     made = []
     for task, by_demos in sorted(group_runs(runs).items()):
         summary += summary_tables(task, by_demos) + claims.claim_lines(task, by_demos) + \
-            convergence.convergence_lines(task, by_demos) + precision.bf16_lines(task, by_demos) + \
-            episodes.end_reward_lines(task, by_demos) + probe.goal_probe_lines(task, by_demos)
+            convergence.convergence_lines(task, by_demos) + \
+            precision.bf16_lines(task, by_demos) + episodes.end_reward_lines(task, by_demos) + \
+            probe.goal_probe_lines(task, by_demos)
         slug = task.replace("Fetch", "").lower()
         for stem, draw in FIGURES:
             name = f"{stem}_{slug}.png"

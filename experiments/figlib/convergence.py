@@ -5,7 +5,7 @@ rows)."""
 import numpy as np
 
 from figlib.claims import by_seed
-from figlib.runs import longer_groups
+from figlib.runs import group_of, longer_groups
 from figlib.stats import ALPHA, mean_std_text, paired
 from plot_curves import read_progress
 
@@ -72,10 +72,10 @@ def convergence_lines(task, by_demos):
         rises = [rise(r, window) for r in runs]
         test = paired(rises, [0.0] * len(rises))
         interval = "-" if test is None else f"[{test.low:+.3f}, {test.high:+.3f}]"
-        usual = [runs for l, runs in labels.items() if l.method == label.method and not l.diffs]
+        usual = group_of(labels, label.method, {})
         rows.append(f"| {label} | {len(runs)} | {epochs} | {window} | "
                     f"{mean_std_text(rises, 3)} | {interval} | {flat_verdict(test)} | "
-                    f"{start_text(runs, usual[0]) if usual else '-'} |")
+                    f"{start_text(runs, usual) if usual else '-'} |")
     if not rows:
         return []
     return [f"### {task}, 10 demos: towards convergence", "",

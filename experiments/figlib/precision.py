@@ -1,10 +1,10 @@
 """bf16 against float32: per method, the runs with every network's hidden-layer products in
 bfloat16 (`--set bf16=true`) beside the method's float32 runs of the same seeds (same evaluation
-goals; the table says how many pairs trained on different demos), paired by seed: final success, learning speed and wall time, and their
-learning curves."""
+goals; the table says how many pairs trained on different demos), paired by seed: final success,
+learning speed and wall time, and their learning curves."""
 from figlib.claims import auc_measure, claim_row, final_measure
 from figlib.curves import success_figure
-from figlib.runs import BF16, IMITATION
+from figlib.runs import BF16, IMITATION, group_of
 from figlib.stats import ALPHA, POWER
 from plot_curves import read_progress
 
@@ -22,16 +22,16 @@ def bf16_lines(task, by_demos):
     rows = []
     for count, labels in sorted(by_demos.items()):
         for label, runs in sorted(labels.items()):
-            base = [(l, r) for l, r in labels.items() if l.method == label.method and not l.diffs]
+            base = group_of(labels, label.method, {})
             if label.diffs != BF16 or not base:
                 continue
-            first, second = (f"{label.method} bf16", runs), (f"{label.method} float32", base[0][1])
+            first, second = (f"{label.method} bf16", runs), (f"{label.method} float32", base)
             for claim, sign, measure in [
                     ("bf16 learns as float32 does: final success", 0, final_measure),
                     ("bf16 learns as float32 does: learning speed", 0, auc_measure),
                     ("bf16 trains faster (wall time; the cores' load differs between runs)", -1,
                      wall_measure)]:
-                rows.append(claim_row(f"{count} demos: {claim}", sign, measure(runs, base[0][1]),
+                rows.append(claim_row(f"{count} demos: {claim}", sign, measure(runs, base),
                                       (first, second)))
     if not rows:
         return []
@@ -51,10 +51,9 @@ def figure_bf16(task, by_demos, out):
     labels = by_demos.get(10, {})
     groups = []
     for method in IMITATION:
-        base = [runs for l, runs in labels.items() if l.method == method and not l.diffs]
-        bf16 = [runs for l, runs in labels.items() if l.method == method and l.diffs == BF16]
+        base, bf16 = group_of(labels, method, {}), group_of(labels, method, BF16)
         if base and bf16:
-            groups += [(f"{method} float32", base[0]), (f"{method} bf16", bf16[0])]
+            groups += [(f"{method} float32", base), (f"{method} bf16", bf16)]
     if not groups:
         return False
     return success_figure(groups, f"{task}, 10 demos: float32 and bf16=true", out)

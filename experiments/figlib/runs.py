@@ -124,6 +124,13 @@ def group_runs(runs):
     return groups
 
 
+def group_of(labels, method, diffs):
+    """The runs of `method`'s group in labels ({Label: runs}) that differs from its usual runs
+    in exactly `diffs` ({}: the usual runs themselves), or None."""
+    return next((runs for l, runs in labels.items() if l.method == method and l.diffs == diffs),
+                None)
+
+
 def ordered(labels):
     """Labels with the base methods first (goalgail first: p-values are against it)."""
     def key(label):

@@ -40,9 +40,9 @@ void StoreEpisode(const data::Episode& episode, rl::ReplayBuffer& buffer);
 // Dataset metadata for episodes of `env` recorded by the policy named `algorithm`.
 data::DatasetInfo DatasetInfoFor(const env::GoalEnv& env, const std::string& algorithm);
 
-// Share of episodes whose final observation is a success.
 // How many of `episodes` end in success.
 long Successes(const std::vector<data::Episode>& episodes);
+// Share of episodes whose final observation is a success.
 double SuccessRate(const std::vector<data::Episode>& episodes);
 
 // Exploration of baselines HER: with probability random_eps a uniform random action, otherwise
