@@ -98,6 +98,20 @@ TEST(CliTest, TrainResumeEval) {
   r = RunCli("train --resume " + run.string() + " --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("epochs done:   2/2"), std::string::npos) << r.output;
+  // a kill after the last checkpoint's promotion and before progress.csv's write leaves the file
+  // an epoch short; a resume writes it again from the checkpoint
+  const auto lines = [&run] {
+    std::ifstream in(run / "progress.csv");
+    std::vector<std::string> all;
+    for (std::string line; std::getline(in, line);) all.push_back(line);
+    return all;
+  };
+  const std::vector<std::string> whole = lines();
+  ASSERT_EQ(whole.size(), 3u);  // header and 2 epochs
+  std::ofstream(run / "progress.csv") << whole[0] << "\n" << whole[1] << "\n";
+  r = RunCli("train --resume " + run.string() + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(lines(), whole);
   // a finished run can be extended
   r = RunCli("train --resume " + run.string() + " --epochs 3 --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -130,8 +144,8 @@ TEST(CliTest, TrainResumeEval) {
   const Json calls = Json::parse(run_json);
   EXPECT_EQ(calls["command"], "cfgail train --env FetchReach --method cf-goalgail --epochs 2 "
                               "--stop-after 1 --run " + run.string() + " " + small);
-  ASSERT_EQ(calls["resumes"].size(), 2u);
-  EXPECT_EQ(calls["resumes"][1]["command"],
+  ASSERT_EQ(calls["resumes"].size(), 3u);
+  EXPECT_EQ(calls["resumes"][2]["command"],
             "cfgail train --resume " + run.string() + " --epochs 3 --quiet");
 }
 

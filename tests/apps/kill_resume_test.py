@@ -94,10 +94,11 @@ def main():
                     sys.exit(f"a call after a kill failed: {process.stderr.read().decode()}")
                 break
             if progress(killed) != progress(straight):
-                differing = [f"{a} != {b}" for a, b in zip(progress(killed), progress(straight))
-                             if a != b]
+                ours, theirs = progress(killed), progress(straight)
+                differing = [f"{a} != {b}" for a, b in zip(ours, theirs) if a != b]
                 sys.exit(f"{killed} (after {kills} kills in all): progress.csv differs from the "
-                         f"uninterrupted run's: {differing[:2]}")
+                         f"uninterrupted run's: {len(ours)} rows against {len(theirs)}, "
+                         f"{differing[:2]}")
             staging = [name for name in os.listdir(killed) if ".tmp" in name]
             if staging:
                 sys.exit(f"{killed}: staging left behind: {staging}")

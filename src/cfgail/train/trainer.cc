@@ -323,7 +323,12 @@ std::unique_ptr<Trainer> Trainer::Load(const fs::path& run_dir, int epochs, Coll
     impl->LoadExpertBuffer(false);
   }
   LoadCheckpoint(*impl, run_dir, config.ranks);
-  if (epochs > 0 && impl->rank == 0) WriteJsonFile(run_dir / "config.json", impl->config.ToJson());
+  if (to_train && impl->rank == 0) {
+    // progress.csv from the checkpoint's rows: a process killed after promoting its checkpoint
+    // but before writing progress.csv left the file one epoch short
+    WriteCsv(run_dir / "progress.csv", ProgressColumns(), impl->rows);
+    if (epochs > 0) WriteJsonFile(run_dir / "config.json", impl->config.ToJson());
+  }
   return std::unique_ptr<Trainer>(new Trainer(std::move(impl)));
 }
 
