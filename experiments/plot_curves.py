@@ -74,6 +74,13 @@ def plot_groups(ax, groups, column, ylabel):
     return rows
 
 
+def error_bars(stds):
+    """stds as errorbar's yerr: None when none is finite (groups of one run have no std, and
+    matplotlib's errorbar fails on errors that are all NaN)."""
+    stds = np.asarray(stds, dtype=float)
+    return stds if np.isfinite(stds).any() else None
+
+
 def save_figure(fig, out, header, rows):
     """Writes fig to the PNG `out` (no timestamp, so reruns give the same bytes) and rows to
     <out without .png>.csv under header."""

@@ -7,7 +7,7 @@ import numpy as np  # noqa: E402
 
 from figlib.runs import final_success, longer_groups, ordered  # noqa: E402
 from figlib.stats import mean_std  # noqa: E402
-from plot_curves import save_figure  # noqa: E402
+from plot_curves import error_bars, save_figure  # noqa: E402
 
 
 def figure_7(task, by_demos, out):
@@ -31,14 +31,14 @@ def figure_7(task, by_demos, out):
                 m, s = mean_std([final[r] for r in group])
                 points.append((c, m, s, len(group)))
         xs, ms, ss, ns = (np.array(v) for v in zip(*points))
-        line = ax.errorbar(xs, ms, yerr=ss, marker="o", capsize=3, label=label)
+        line = ax.errorbar(xs, ms, yerr=error_bars(ss), marker="o", capsize=3, label=label)
         colour[label.method] = line[0].get_color()
         rows += [(label, int(c), round(m, 6), round(s, 6), int(n)) for c, m, s, n in points]
     # the converged 10-demo point: a star in its method's colour
     for label, group in longer:
         m, s = mean_std([final[r] for r in group])
-        ax.errorbar([10], [m], yerr=[s], marker="*", markersize=12, capsize=3, linestyle="none",
-                    color=colour.get(label.method),
+        ax.errorbar([10], [m], yerr=error_bars([s]), marker="*", markersize=12, capsize=3,
+                    linestyle="none", color=colour.get(label.method),
                     label=f"{label.method}, 10 demos, {label.diffs['epochs']} epochs (convergence runs)")
         rows.append((label, 10, round(m, 6), round(s, 6), len(group)))
     ax.set_xscale("log")

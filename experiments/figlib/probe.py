@@ -8,7 +8,7 @@ import numpy as np  # noqa: E402
 
 from figlib.runs import IMITATION, evaluation_csv, ordered  # noqa: E402
 from figlib.stats import bin_names, bins, mean_std, mean_std_cell, nan_mean_std  # noqa: E402
-from plot_curves import save_figure  # noqa: E402
+from plot_curves import error_bars, save_figure  # noqa: E402
 
 
 # goal shifts |g' - g| that split the goal-sensitivity probe's rows
@@ -66,7 +66,7 @@ def figure_goal_probe(task, by_demos, out):
             ms, ss = nan_mean_std(cells[column])
             runs = len(cells[column])
             # a bin no run's goals fall in stays NaN: no point drawn, no CSV row
-            ax.errorbar(np.arange(len(names)), ms, yerr=ss, marker="o", capsize=3,
+            ax.errorbar(np.arange(len(names)), ms, yerr=error_bars(ss), marker="o", capsize=3,
                         label=f"{label} ({runs} runs)")
             rows += [(label, steps, n, round(m, 6), round(s, 6), runs)
                      for n, m, s in zip(names, ms, ss) if not np.isnan(m)]
@@ -104,7 +104,7 @@ def figure_goal_probe_demos(task, by_demos, out):
                     m, s = mean_std(falls)
                     points.append((c, m, s, len(falls)))
             xs, ms, ss, _ = (np.array(v) for v in zip(*points))
-            ax.errorbar(xs, ms, yerr=ss, marker="o", capsize=3, label=label)
+            ax.errorbar(xs, ms, yerr=error_bars(ss), marker="o", capsize=3, label=label)
             rows += [(label, steps, int(c), round(m, 6), round(s, 6), int(n))
                      for c, m, s, n in points]
         ax.set_xscale("log")

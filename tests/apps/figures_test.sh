@@ -283,4 +283,9 @@ grep -q "^goalgail,\"all runs, last epoch\",failure,1,0.5,0.141421,2" "$fig6"
 grep -q "^cf-goalgail,\"all runs, evaluation episodes\",failure,1,0.9,0.141421,2" "$fig6"
 if grep -q "^| goalgail | 2 | 0.20" "$summary"; then echo "goalgail's D row without eval_rewards"; exit 1; fi
 grep -q "^| cf-goalgail | 2 | 0.20" "$summary"
+# a group of one longer run (the first of a sweep's convergence runs) has no std: its Fig. 7 point
+# is drawn without an error bar (its last test epoch, 0.8), its std nan in the CSV
+rm -r "$work/results/goalgail/push-converge-s1"
+"$python" "$src/experiments/figures.py" "$work/results"
+grep -q "^goalgail epochs=4,10,0.8,nan,1" "$work/results/figures/fig7_push.csv"
 echo "figures: table and figures reproduced from the fixture"
