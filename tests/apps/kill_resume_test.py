@@ -93,8 +93,8 @@ def main():
                 if process.returncode != 0:
                     sys.exit(f"a call after a kill failed: {process.stderr.read().decode()}")
                 break
-            if progress(killed) != progress(straight):
-                ours, theirs = progress(killed), progress(straight)
+            ours, theirs = progress(killed), progress(straight)
+            if ours != theirs:
                 differing = [f"{a} != {b}" for a, b in zip(ours, theirs) if a != b]
                 sys.exit(f"{killed} (after {kills} kills in all): progress.csv differs from the "
                          f"uninterrupted run's: {len(ours)} rows against {len(theirs)}, "

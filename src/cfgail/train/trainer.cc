@@ -120,6 +120,9 @@ struct Trainer::Impl : RunState {
 
   fs::path DemosDir() const { return run_dir / "demos"; }
 
+  // progress.csv: one row per epoch this trainer's state holds (rank 0 writes it)
+  void WriteProgress() const { WriteCsv(run_dir / "progress.csv", ProgressColumns(), rows); }
+
   // the demonstrations: recorded with the task's expert, or read from config.demos (the same on
   // every rank; rank 0 writes them into the run)
   void PrepareDemos() {
@@ -204,7 +207,7 @@ struct Trainer::Impl : RunState {
             [this] {
               ScopedPhase phase("epoch/checkpoint");
               SaveCheckpoint(*this, run_dir);
-              if (rank == 0) WriteCsv(run_dir / "progress.csv", ProgressColumns(), rows);
+              if (rank == 0) WriteProgress();
             }};
   }
 };
@@ -274,7 +277,7 @@ std::unique_ptr<Trainer> Trainer::Create(const TrainConfig& config_in, const fs:
     // the first checkpoint before config.json: a directory with config.json is a run that
     // --resume can open
     SaveCheckpoint(*impl, run_dir);
-    WriteCsv(run_dir / "progress.csv", ProgressColumns(), {});
+    impl->WriteProgress();  // the header alone: no epoch yet
     WriteJsonFile(run_dir / "run.json", Json{{"commit", BuildCommit()},
                                              {"command", command},
                                              {"blas_core", nn::BlasCore()}});
@@ -326,7 +329,7 @@ std::unique_ptr<Trainer> Trainer::Load(const fs::path& run_dir, int epochs, Coll
   if (to_train && impl->rank == 0) {
     // progress.csv from the checkpoint's rows: a process killed after promoting its checkpoint
     // but before writing progress.csv left the file one epoch short
-    WriteCsv(run_dir / "progress.csv", ProgressColumns(), impl->rows);
+    impl->WriteProgress();
     if (epochs > 0) WriteJsonFile(run_dir / "config.json", impl->config.ToJson());
   }
   return std::unique_ptr<Trainer>(new Trainer(std::move(impl)));
