@@ -7,7 +7,9 @@
 A config lists "tasks", "methods", "num_demos" (counts), "seeds", "epochs", an optional "set"
 ({key: value} passed as --set key=value to every run), optional "variants" ({name: {key: value}}:
 each run is repeated once per variant with its keys set, in <run dir>-<name>; the name "" keeps the
-plain run dir) and "root" (where run dirs go). Each
+plain run dir; a variant's "methods": [...] limits it to those methods, and its "preset": NAME is
+passed as --preset NAME, under the config's "set" and the variant's other keys) and "root" (where
+run dirs go). Each
 (task, count, seed) gets its demos recorded once under <root>/demos/ and shared by all methods,
 so both methods see the same demonstrations. A finished run is skipped, an interrupted one is
 resumed from its checkpoint, so the sweep can be stopped and started again at any time. A run
@@ -133,6 +135,11 @@ def training_jobs(cfg, args, queued):
     jobs = []
     for seed, task, count, method, variant in itertools.product(
             cfg["seeds"], cfg["tasks"], cfg["num_demos"], cfg["methods"], cfg["variants"]):
+        keys = dict(cfg["variants"][variant])
+        if method not in keys.pop("methods", [method]):
+            continue
+        # a preset goes first, under every --set (cfgail applies --preset before them)
+        preset = [f"--preset={keys.pop('preset')}"] if "preset" in keys else []
         suffix = (f"-{variant}" if variant else "") + (f"-ranks{args.ranks}" if args.ranks > 1 else "")
         run_dir = os.path.join(root, f"{task}-{method}-{count}demos-s{seed}{suffix}")
         if run_dir in queued:
@@ -153,8 +160,8 @@ def training_jobs(cfg, args, queued):
         else:
             demos = os.path.join(root, "demos", f"{task}-{count}-s{seed}")
             cmd = launch + [args.cfgail, "train", "--env", task, "--method", method, "--seed", str(seed),
-                   "--epochs", str(epochs), "--demos", demos, "--run", run_dir] + overrides \
-                + as_flags(cfg["variants"][variant])
+                   "--epochs", str(epochs), "--demos", demos, "--run", run_dir] + preset + overrides \
+                + as_flags(keys)
         jobs.append((cmd, run_dir, epochs))
     return jobs
 

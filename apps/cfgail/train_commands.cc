@@ -8,6 +8,7 @@
 #include "cfgail/core/json.h"
 #include "cfgail/train/config.h"
 #include "cfgail/train/mpi_world.h"
+#include "cfgail/train/presets.h"
 #include "cfgail/train/run_analysis.h"
 #include "cfgail/train/trainer.h"
 #include "commands.h"
@@ -21,17 +22,25 @@ struct TrainArgs {
   int epochs = 0;
   uint64_t seed = 0;
   int threads = 1;
-  std::string run, demos, config_file, resume;
+  std::string run, demos, config_file, resume, preset;
   int num_demos = 0;
   std::vector<std::string> overrides;
   int stop_after = 0;
   bool quiet = false;
 };
 
-// the resolved config: defaults < --config file < explicit flags < --set overrides
+// the resolved config: defaults < the --config file's "preset" < the --config file < explicit
+// flags < --preset < --set overrides (in order; --set preset=NAME applies a preset there)
 train::TrainConfig ResolveConfig(const TrainArgs& args, const CLI::App& cmd) {
   Json j = args.config_file.empty() ? Json::object() : ReadJsonFile(args.config_file);
   if (!j.is_object()) throw Error(args.config_file + ": expected a JSON object");
+  // a file that names a preset: the preset's keys, then the file's over them
+  if (j.contains("preset") && j["preset"].is_string() && !j["preset"].get<std::string>().empty()) {
+    Json preset = Json::object();
+    train::ApplyPreset(preset, j["preset"].get<std::string>());
+    preset.merge_patch(j);
+    j = preset;
+  }
   auto given = [&](const char* flag) { return cmd.count(flag) > 0; };
   if (given("--env") || !j.contains("env")) j["env"] = args.env;
   if (given("--method") || !j.contains("method")) j["method"] = args.method;
@@ -40,6 +49,7 @@ train::TrainConfig ResolveConfig(const TrainArgs& args, const CLI::App& cmd) {
   if (given("--epochs")) j["epochs"] = args.epochs;
   if (given("--demos")) j["demos"] = args.demos;
   if (given("--num-demos")) j["num_demos"] = args.num_demos;
+  if (given("--preset")) train::ApplyOverride(j, "preset=" + args.preset);
   for (const std::string& o : args.overrides) train::ApplyOverride(j, o);
   train::TrainConfig config = train::TrainConfig::FromJson(j);
   config.Validate();
@@ -77,6 +87,11 @@ void AddTrainCommand(CLI::App& app, const std::string& command_line) {
                   "Override a config key, repeatable: --set scm.cf_sigma=0.1 --set ddpg.gamma=0.95;\n"
                   "--set bf16=true runs every network's hidden-layer products in bfloat16 (sets\n"
                   "ddpg., discriminator. and scm.bf16_matmul; float32 weights, Adam, output layers)");
+  cmd->add_option("--preset", args->preset,
+                  "Apply a named set of config keys (after --config and the flags, before --set, which\n"
+                  "still overrides each; --set preset=NAME is the same at its place among the --set);\n"
+                  "config.json records the keys and the name. Presets, with the source of each value:\n" +
+                      train::PresetHelp());
   cmd->add_option("--resume", args->resume, "Continue the run in this directory from its checkpoint");
   cmd->add_option("--stop-after", args->stop_after, "Stop after this many epochs of this call");
   cmd->add_flag("--quiet", args->quiet, "No progress line");
@@ -90,7 +105,7 @@ void AddTrainCommand(CLI::App& app, const std::string& command_line) {
     if (!args->resume.empty()) {
       // a resume continues the run as configured: only its epoch budget may change
       for (const char* flag : {"--env", "--method", "--seed", "--threads", "--run", "--demos",
-                               "--num-demos", "--config", "--set"}) {
+                               "--num-demos", "--config", "--preset", "--set"}) {
         if (cmd->count(flag) > 0) {
           throw Error(std::string("--resume continues ") + args->resume + " as its config.json says; " +
                       flag + " would change the run (only --epochs, --stop-after and --quiet apply)");

@@ -85,6 +85,32 @@ TEST(CliTest, BadInputIsAClearError) {
   ExpectFailure("bench nothing", "nothing");
 }
 
+TEST(CliTest, TrainWithAPreset) {
+  // --preset writes its keys and name into config.json, --set overrides one of them; a --config
+  // file that names the preset applies it under the file's own keys
+  const std::string small =
+      " --env FetchReach --method goalgail --epochs 1 --set cycles=1 --set updates_per_cycle=2"
+      " --set batch_size=16 --set test_episodes=1 --set num_demos=2 --set reward_samples=8 --quiet";
+  const fs::path run = Fresh("preset"), again = Fresh("preset_file");
+  Result r = RunCli("train --run " + run.string() + " --preset goalgail-authors" + small +
+                    " --set discriminator.action_noise=0.05");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Json config = ReadJsonFile(run / "config.json");
+  EXPECT_EQ(config["preset"], "goalgail-authors");
+  EXPECT_EQ(config["success_reward"], 1.0);
+  EXPECT_EQ(config["cycle_order"], "policy-then-d");
+  EXPECT_EQ(config["discriminator"]["action_noise"], 0.05);
+  const fs::path file = Fresh("preset_config.json");
+  std::ofstream(file) << R"({"preset": "goalgail-authors", "ddpg": {"gamma": 0.95}})";
+  r = RunCli("train --run " + again.string() + " --config " + file.string() + small);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Json from_file = ReadJsonFile(again / "config.json");
+  EXPECT_EQ(from_file["preset"], "goalgail-authors");
+  EXPECT_EQ(from_file["expert_mix"], 96);
+  EXPECT_EQ(from_file["ddpg"]["gamma"], 0.95);
+  EXPECT_EQ(from_file["ddpg"]["actor_lr"], 1e-4);
+}
+
 TEST(CliTest, TrainResumeEval) {
   const fs::path run = Fresh("run");
   const std::string small =

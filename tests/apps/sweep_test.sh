@@ -73,6 +73,17 @@ json.dump(cfg, open("later.json", "w"))'
   --mpirun "mpirun --oversubscribe" --max-runs 1 --dry-run > ranks.txt
 grep -q "^mpirun --oversubscribe -np 2 $cfgail train .* --run runs/tiny/FetchReach-goalgail-2demos-s2-ranks2 " ranks.txt ||
   { echo "--ranks 2:"; cat ranks.txt; exit 1; }
+# a variant's "methods" limits it to those methods; "preset" goes to cfgail as --preset NAME
+"$python" -c 'import json; cfg = json.load(open("later.json")); cfg.update(methods=["goalgail", "cf-goalgail"], seeds=[4])
+cfg["variants"] = {"authors": {"preset": "goalgail-authors"},
+                   "authors-expert": {"preset": "goalgail-authors", "scm.cf_source": "expert", "methods": ["cf-goalgail"]}}
+json.dump(cfg, open("limited.json", "w"))'
+"$python" "$src/experiments/sweep.py" limited.json --cfgail "$cfgail" --dry-run > limited.txt
+[ "$(grep -c "^$cfgail train " limited.txt)" -eq 3 ] &&
+  grep -q "^$cfgail train .* --run runs/tiny/FetchReach-goalgail-2demos-s4-authors --preset=goalgail-authors --set=" limited.txt &&
+  grep -q "^$cfgail train .* --run runs/tiny/FetchReach-cf-goalgail-2demos-s4-authors-expert --preset=goalgail-authors --set=.* --set=scm.cf_source=\"expert\"$" limited.txt &&
+  ! grep -q "goalgail-2demos-s4-authors-expert" <(grep -- "--method goalgail " limited.txt) ||
+  { echo "a variant limited to some methods:"; cat limited.txt; exit 1; }
 # a cfgail binary that is not there is a clear error, before anything starts
 if "$python" "$src/experiments/sweep.py" "$src/experiments/tiny_sweep.json" --cfgail ./no-cfgail \
     > missing.txt 2>&1 || ! grep -q "^sweep: --cfgail ./no-cfgail: not an executable file" missing.txt; then
@@ -88,4 +99,5 @@ sys.exit(0 if r.returncode != 0 and "another sweep is running" in r.stderr else 
 echo "sweep: 4 runs (2 methods x 2 variants), demos shared, variant keys set, finished runs skipped;"
 echo "       two configs as one queue (the shared run once, the new one run); --status counts them;"
 echo "       a run collected into results/ counts as finished unless it trained from an uncommitted"
-echo "       tree; --max-runs stops the queue early; --ranks 2 launches runs under mpirun -np 2"
+echo "       tree; --max-runs stops the queue early; --ranks 2 launches runs under mpirun -np 2;"
+echo "       a variant's \"methods\" limits it to those methods"

@@ -175,6 +175,42 @@ TEST_F(DiscriminatorTest, Bf16IsCloseToFloat32) {
   EXPECT_NEAR(ma.grad_penalty, mb.grad_penalty, 0.05 * ma.grad_penalty + 0.01);
 }
 
+TEST_F(DiscriminatorTest, ActivationIsTheConfiguredOne) {
+  // tanh hidden units lie in [-1, 1], so |logit| <= |b| + sum |w| of the output layer whatever
+  // the input; ReLU's grow with the input's scale past that bound
+  const torch::Tensor x = torch::randn({16, kDim}) * 1e6;
+  for (const nn::Activation activation : {nn::Activation::kTanh, nn::Activation::kRelu}) {
+    DiscriminatorConfig config = SmallConfig();
+    config.activation = activation;
+    Discriminator d(kDim, config);
+    torch::NoGradGuard no_grad;
+    const std::vector<torch::Tensor> p = d.Parameters();
+    const double bound = p.back().abs().sum().item<double>() + p[p.size() - 2].abs().sum().item<double>();
+    const double largest = d.Logits(x).abs().max().item<double>();
+    if (activation == nn::Activation::kTanh) {
+      EXPECT_LE(largest, bound + 1e-4);
+    } else {
+      EXPECT_GT(largest, 100 * bound);
+    }
+  }
+}
+
+TEST_F(DiscriminatorTest, RewardEpsSetsTheLogFloor) {
+  // a D that says ~0 everywhere (output bias -100): log(D + 1e-8) = -18.42, log D clipped at -100
+  for (const double eps : {1e-8, 0.0}) {
+    DiscriminatorConfig config = SmallConfig();
+    config.reward_clip = 100;
+    config.reward_eps = eps;
+    Discriminator d(kDim, config);
+    {
+      torch::NoGradGuard no_grad;
+      d.Parameters().back().fill_(-100.0);
+    }
+    const double r = d.Reward(torch::zeros({1, kDim}), RewardTransform::kLogProb).item<double>();
+    EXPECT_NEAR(r, eps > 0 ? std::log(1e-8) : -100.0, 1e-3) << "eps " << eps;
+  }
+}
+
 TEST_F(DiscriminatorTest, SaveLoadRoundTrip) {
   const fs::path path = TempPath("d.pt");
   Discriminator d(kDim, SmallConfig());

@@ -4,14 +4,23 @@
 
 #include <filesystem>
 
+#include "cfgail/train/presets.h"
 #include "cfgail/train/trainer.h"
 
 namespace cfgail::train {
 namespace {
 namespace fs = std::filesystem;
 
-double TrainReach(const std::string& method, int epochs, int cycles, bool bf16 = false) {
+// `preset` (non-empty) is applied to the config first, as `cfgail train --preset` does
+double TrainReach(const std::string& method, int epochs, int cycles, bool bf16 = false,
+                  const std::string& preset = "") {
   TrainConfig c;
+  if (!preset.empty()) {
+    Json j = c.ToJson();
+    j["method"] = method;
+    ApplyPreset(j, preset);
+    c = TrainConfig::FromJson(j);
+  }
   c.ddpg.bf16_matmul = bf16;
   c.env = "FetchReach";
   c.method = ParseMethod(method);
@@ -21,13 +30,14 @@ double TrainReach(const std::string& method, int epochs, int cycles, bool bf16 =
   c.test_episodes = 20;
   c.scm.pretrain_iterations = 300;
   const fs::path run =
-      fs::temp_directory_path() / ("cfgail_learning_" + method + (bf16 ? "_bf16" : ""));
+      fs::temp_directory_path() / ("cfgail_learning_" + method + (bf16 ? "_bf16" : "") + preset);
   fs::remove_all(run);
   auto trainer = Trainer::Create(c, run);
   trainer->Train(0, true);
   const double success = trainer->Evaluate(50, 12345);
-  std::printf("%s%s on FetchReach: last epoch test success %.2f, 50-episode eval %.2f\n",
-              method.c_str(), bf16 ? " (bf16 matmuls)" : "", trainer->LastTestSuccess(), success);
+  std::printf("%s%s%s on FetchReach: last epoch test success %.2f, 50-episode eval %.2f\n",
+              method.c_str(), bf16 ? " (bf16 matmuls)" : "", preset.empty() ? "" : (" " + preset).c_str(),
+              trainer->LastTestSuccess(), success);
   return success;
 }
 
@@ -42,6 +52,11 @@ TEST(LearningTest, GoalGailLearnsFetchReachFromTenDemos) {
 }
 TEST(LearningTest, CfGoalGailLearnsFetchReachFromTenDemos) {
   EXPECT_GE(TrainReach("cf-goalgail", 8, 10), 0.9);
+}
+// the goalgail-authors preset (success term, lr 1e-4, D after the policy, noise on D's actions):
+// slower than the defaults (lr 1e-4): with seed 1, test success 0.5 at epoch 18, 0.9 at 20, 1.0 from 22
+TEST(LearningTest, GoalGailOnTheAuthorsPresetLearnsFetchReach) {
+  EXPECT_GE(TrainReach("goalgail", 24, 10, false, "goalgail-authors"), 0.9);
 }
 
 }  // namespace

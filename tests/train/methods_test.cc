@@ -1,12 +1,16 @@
 // Tests of what each method adds (methods.h): the counterfactual rows of cf-goalgail on D's
 // policy side (from the source the config names, and not the plain policy rows), their absence
-// for goalgail, and the HER relabelling share of the normalisers' goals.
+// for goalgail, the HER relabelling share of the normalisers' goals, and the keys of the
+// goalgail-authors preset: the reward with its success term, the target at success, the expert
+// rows of a DDPG batch, D's policy-side goals and the noise on both sides' actions.
 #include "cfgail/train/methods.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "cfgail/train/presets.h"
+#include "cfgail/train/rollout.h"
 #include "tiny_run.h"
 
 namespace cfgail::train {
@@ -97,6 +101,149 @@ TEST(NormaliserUpdateTest, GoalsAreRelabelledAtFutureP) {
     for (int k = 0; k < 100; ++k) learner.UpdateNormalisers(TwoGoalEpisode(50), rng);
     // the goal mean is the share of goals kept (desired = 1); 5,000 draws: std error 0.006
     EXPECT_NEAR(learner.GoalNorm().Mean()[0], 1.0 - future_p, 0.025) << "future_p " << future_p;
+  }
+}
+
+// TinyConfig(method) with the goalgail-authors preset
+TrainConfig AuthorsConfig(const std::string& method) {
+  Json j = TinyConfig(method).ToJson();
+  ApplyPreset(j, "goalgail-authors");
+  return TrainConfig::FromJson(j);
+}
+
+// n rows as RandomRows, every other one a success (r_env = 0)
+Rows HalfSuccessRows(int n) {
+  Rows r = RandomRows(n, 0.0f);
+  for (int i = 0; i < n; i += 2) r.r_env[i][0] = 0.0f;
+  return r;
+}
+
+TEST(AuthorsRewardTest, IsSuccessPlusATenthOfLogDRowByRow) {
+  torch::manual_seed(3);
+  GoalGail method(AuthorsConfig("goalgail"), kDims, SparseReward);
+  const Rows rows = HalfSuccessRows(16);
+  const torch::Tensor r = method.Reward(rows);
+  const torch::Tensor logits = method.Discriminator()->Logits(gail::JoinTuples(rows.Tuples()));
+  for (int i = 0; i < rows.n; ++i) {
+    const double success = rows.r_env[i][0].item<float>() == 0.0f ? 1.0 : 0.0;
+    const double d = 1.0 / (1.0 + std::exp(-logits[i][0].item<double>()));
+    EXPECT_NEAR(r[i][0].item<double>(), success + 0.1 * std::log(d + 1e-8), 1e-6) << "row " << i;
+  }
+  // a D that says ~0 everywhere (output bias -100): success + 0.1 ln 1e-8, the floor of the eps
+  {
+    torch::NoGradGuard no_grad;
+    method.Discriminator()->Parameters().back().fill_(-100.0);
+  }
+  const torch::Tensor floor = method.Reward(rows);
+  for (int i = 0; i < rows.n; ++i) {
+    const double success = rows.r_env[i][0].item<float>() == 0.0f ? 1.0 : 0.0;
+    EXPECT_NEAR(floor[i][0].item<double>(), success + 0.1 * std::log(1e-8), 1e-5) << "row " << i;
+  }
+  // the default reward is log D alone, whatever the success
+  torch::manual_seed(3);
+  GoalGail plain(TinyConfig("goalgail"), kDims, SparseReward);
+  const torch::Tensor r0 = plain.Reward(rows);
+  const torch::Tensor l0 = plain.Discriminator()->Logits(gail::JoinTuples(rows.Tuples()));
+  EXPECT_TRUE(torch::allclose(r0, torch::log_sigmoid(l0), 1e-5, 1e-6));
+}
+
+TEST(AuthorsRewardTest, LogDFloorIsTheEpsNotTheClip) {
+  // a D that says 0 everywhere: log(0 + 1e-8) = -18.4, beyond the default clip of 10
+  const torch::Tensor logits = torch::full({2, 1}, -100.0);
+  const torch::Tensor floor = gail::LogitsToReward(logits, gail::RewardTransform::kLogProb, 100, 1e-8);
+  EXPECT_NEAR(floor[0][0].item<double>(), std::log(1e-8), 1e-4);
+  EXPECT_NEAR(gail::LogitsToReward(logits, gail::RewardTransform::kLogProb, 10, 0)[0][0].item<double>(),
+              -10.0, 1e-6);
+}
+
+TEST(AuthorsTargetTest, ASuccessTransitionsTargetIsItsRewardClippedToZero) {
+  torch::manual_seed(4);
+  for (const bool preset : {true, false}) {
+    GoalGail method(preset ? AuthorsConfig("goalgail") : TinyConfig("goalgail"), kDims,
+                    SparseReward);
+    const Rows rows = HalfSuccessRows(16);
+    const rl::DdpgBatch batch = method.PolicyBatch(rows);
+    const torch::Tensor y = method.Ddpg().TargetQ(batch);
+    int positive = 0;
+    for (int i = 0; i < rows.n; i += 2) {
+      const float r = batch.rewards[i][0].item<float>();
+      positive += r > 0;
+      // no bootstrap at success: y = r, clipped to (-inf, 0] on the preset ([-10, 0] / (1 -
+      // gamma) for log D alone, where r <= 0 already)
+      EXPECT_EQ(y[i][0].item<float>(), std::min(r, 0.0f)) << "row " << i << " preset " << preset;
+    }
+    // on the preset a success's reward 1 + 0.1 log D is mostly > 0, and its target exactly 0
+    if (preset) EXPECT_GT(positive, 0);
+  }
+}
+
+// a FetchReach-sized episode of T steps with every observation and action at `value`, desired
+// goal 1, achieved goal 0
+data::Episode ConstantEpisode(int steps, double value) {
+  data::Episode e = TwoGoalEpisode(steps);
+  std::fill(e.observations.begin(), e.observations.end(), value);
+  std::fill(e.actions.begin(), e.actions.end(), value);
+  return e;
+}
+
+// a buffer of FetchReach-sized episodes, all ConstantEpisode(50, value)
+std::unique_ptr<rl::ReplayBuffer> ConstantBuffer(double value, uint64_t seed) {
+  auto buffer = std::make_unique<rl::ReplayBuffer>(kDims.obs, kDims.goal, kDims.action, 50, 4, seed);
+  for (int k = 0; k < 4; ++k) StoreEpisode(ConstantEpisode(50, value), *buffer);
+  return buffer;
+}
+
+TEST(ExpertMixTest, ADdpgBatchHoldsExactlyTheExpertCount) {
+  const TrainConfig c = AuthorsConfig("goalgail");
+  Learner learner(c, kDims, SparseReward);
+  auto policy = ConstantBuffer(0.0, 5), expert = ConstantBuffer(1.0, 6);
+  const rl::TransitionBatch b = learner.SamplePolicyTransitions(*policy, expert.get());
+  ASSERT_EQ(b.size, c.batch_size + 96);
+  int from_expert = 0;
+  for (int i = 0; i < b.size; ++i) from_expert += b.obs[static_cast<size_t>(i) * kDims.obs] == 1.0f;
+  EXPECT_EQ(from_expert, 96);
+  // without expert_mix (the default) none
+  Learner plain(TinyConfig("goalgail"), kDims, SparseReward);
+  EXPECT_EQ(plain.SamplePolicyTransitions(*policy, expert.get()).size, c.batch_size);
+}
+
+// the std of the action columns of D's input rows [N, obs + goal + action]
+double ActionStd(const torch::Tensor& rows) {
+  return rows.slice(1, kDims.obs + kDims.goal).std().item<double>();
+}
+
+TEST(DiscriminatorBatchTest, BothSidesActionsCarryTheNoisesStd) {
+  // every stored action is 0, so what D sees of an action is the noise alone
+  auto policy = ConstantBuffer(0.0, 7), expert = ConstantBuffer(0.0, 8);
+  for (const double noise : {0.0, 0.15}) {
+    TrainConfig c = AuthorsConfig("goalgail");
+    c.discriminator.action_noise = noise;
+    GoalGail method(c, kDims, SparseReward);
+    Rng rng(9);
+    const gail::DiscriminatorBatch batch = method.DiscriminatorBatchFor(*policy, *expert, rng);
+    // 256 rows x 4 actions per side: the sample std within 0.01 of 0.15
+    EXPECT_NEAR(ActionStd(batch.expert_in), noise, 0.01) << "noise " << noise;
+    EXPECT_NEAR(ActionStd(batch.policy_in), noise, 0.01) << "noise " << noise;
+    // the states are untouched
+    EXPECT_EQ(batch.expert_in.slice(1, 0, kDims.obs).abs().max().item<float>(), 0.0f);
+  }
+}
+
+TEST(DiscriminatorBatchTest, PolicySideKeepsItsOwnGoalsUnderPolicyGoalsOwn) {
+  // desired goal 1, achieved 0 everywhere: a relabelled row's goal differs from an own one's
+  auto policy = ConstantBuffer(0.0, 10), expert = ConstantBuffer(0.0, 11);
+  for (const auto goals : {gail::PolicyGoals::kOwn, gail::PolicyGoals::kRelabelled}) {
+    TrainConfig c = TinyConfig("goalgail");
+    c.discriminator.policy_goals = goals;
+    GoalGail method(c, kDims, SparseReward);
+    Rng rng(12);
+    const gail::DiscriminatorBatch batch = method.DiscriminatorBatchFor(*policy, *expert, rng);
+    const torch::Tensor policy_goal = batch.policy_in.slice(1, kDims.obs, kDims.obs + 1);
+    const torch::Tensor expert_goal = batch.expert_in.slice(1, kDims.obs, kDims.obs + 1);
+    const bool one_goal = (policy_goal == policy_goal[0][0]).all().item<bool>();
+    EXPECT_EQ(one_goal, goals == gail::PolicyGoals::kOwn);
+    // the expert side is relabelled either way
+    EXPECT_FALSE((expert_goal == expert_goal[0][0]).all().item<bool>());
   }
 }
 

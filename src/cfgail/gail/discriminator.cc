@@ -30,6 +30,10 @@ void DiscriminatorConfig::Validate() const {
   }
   if (!(grad_penalty >= 0.0)) fail("grad_penalty must be >= 0, got " + Json(grad_penalty).dump());
   if (!(reward_clip > 0.0)) fail("reward_clip must be > 0, got " + Json(reward_clip).dump());
+  if (!(reward_eps >= 0.0 && reward_eps < 1.0)) {
+    fail("reward_eps must be in [0, 1), got " + Json(reward_eps).dump());
+  }
+  if (!(action_noise >= 0.0)) fail("action_noise must be >= 0, got " + Json(action_noise).dump());
   if (!(relabel_p >= 0.0 && relabel_p <= 1.0)) {
     fail("relabel_p must be in [0, 1], got " + Json(relabel_p).dump());
   }
@@ -60,7 +64,7 @@ struct Discriminator::Impl {
       : in_dim(in),
         hidden(config.hidden),
         bf16(config.bf16_matmul),
-        net(nn::MakeMlp(in, config.hidden, 1, nn::Activation::kRelu)),
+        net(nn::MakeMlp(in, config.hidden, 1, config.activation)),
         optimiser(net->parameters(), torch::optim::AdamOptions(config.lr)),
         params(net->parameters()),
         world(world_in) {
@@ -99,7 +103,7 @@ torch::Tensor Discriminator::Prob(const torch::Tensor& x) {
 // [B, in_dim] -> [B, 1]
 torch::Tensor Discriminator::Reward(const torch::Tensor& x, RewardTransform transform) {
   torch::NoGradGuard no_grad;
-  return LogitsToReward(impl_->Forward(x), transform, config_.reward_clip);
+  return LogitsToReward(impl_->Forward(x), transform, config_.reward_clip, config_.reward_eps);
 }
 
 // expert_in [E, in_dim], policy_in [P, in_dim]
@@ -168,3 +172,10 @@ void Discriminator::Load(const std::string& path) {
 }
 
 }  // namespace cfgail::gail
+
+namespace cfgail {
+const std::vector<std::string>& EnumNames<gail::PolicyGoals>::Get() {
+  static const std::vector<std::string> names = {"relabelled", "own"};
+  return names;
+}
+}  // namespace cfgail

@@ -13,17 +13,30 @@
 #include "cfgail/core/config_fields.h"
 #include "cfgail/core/json.h"
 #include "cfgail/gail/losses.h"
+#include "cfgail/nn/mlp.h"
 
 namespace cfgail::gail {
 
+// Which goals D's policy side carries: relabelled with future achieved goals at relabel_p, as the
+// expert side ("relabelled"), or each transition's own desired goal ("own", GoalGAIL's code).
+enum class PolicyGoals { kRelabelled, kOwn };
+
 struct DiscriminatorConfig {
   std::vector<int> hidden = {256, 256, 256};
+  nn::Activation activation = nn::Activation::kRelu;  // between the hidden layers: relu | tanh
   double lr = 1e-3;
   int batch_size = 256;
   int updates_per_cycle = 40;
   double grad_penalty = 0.0;   // lambda of the gradient penalty on expert/policy interpolates (0 = off)
   double reward_clip = 10.0;   // |r| clip of the log transforms
-  double relabel_p = 0.8;      // HER 'future' share of the expert and policy tuples D trains on
+  // eps inside the log transforms: log(D + eps), -log(1 - D + eps); 0: the exact logs (from the
+  // logits), floored by reward_clip alone
+  double reward_eps = 0.0;
+  double relabel_p = 0.8;      // HER 'future' share of the expert tuples D trains on
+  PolicyGoals policy_goals = PolicyGoals::kRelabelled;  // and of the policy tuples: see PolicyGoals
+  // std of the Gaussian noise added to the actions of both sides (expert, policy, counterfactual
+  // and mismatched rows) before each update, then clipped to [-1, 1]; 0: none
+  double action_noise = 0.0;
   // share of each expert batch also put on D's policy side with another row's goal
   // (MismatchedGoalRows): the expert's action under a goal it was not heading to is not expert
   // behaviour for that goal. 0: GoalGAIL and the paper. Beyond the paper.
@@ -34,9 +47,11 @@ struct DiscriminatorConfig {
 
   template <typename Self, typename Visit>
   static void Fields(Self& c, Visit&& visit) {
-    visit("hidden", c.hidden), visit("lr", c.lr), visit("batch_size", c.batch_size);
-    visit("updates_per_cycle", c.updates_per_cycle), visit("grad_penalty", c.grad_penalty);
-    visit("reward_clip", c.reward_clip), visit("relabel_p", c.relabel_p);
+    visit("hidden", c.hidden), visit("activation", c.activation), visit("lr", c.lr);
+    visit("batch_size", c.batch_size), visit("updates_per_cycle", c.updates_per_cycle);
+    visit("grad_penalty", c.grad_penalty), visit("reward_clip", c.reward_clip);
+    visit("reward_eps", c.reward_eps), visit("relabel_p", c.relabel_p);
+    visit("policy_goals", c.policy_goals), visit("action_noise", c.action_noise);
     visit("mismatch_p", c.mismatch_p), visit("bf16_matmul", c.bf16_matmul);
   }
 
@@ -83,3 +98,10 @@ class Discriminator {
 };
 
 }  // namespace cfgail::gail
+
+namespace cfgail {
+template <>
+struct EnumNames<gail::PolicyGoals> {
+  static const std::vector<std::string>& Get();  // "relabelled", "own"
+};
+}  // namespace cfgail

@@ -19,4 +19,16 @@ DiscriminatorBatch AssembleBatch(const Tuples& expert, const Tuples& policy,
   return {JoinTuples(expert), torch::cat(policy_side, 0)};
 }
 
+// rows [N, d] -> [N, d]
+torch::Tensor WithActionNoise(const torch::Tensor& rows, int action_dim, double std, Rng& rng) {
+  TORCH_CHECK(rows.dim() == 2 && action_dim > 0 && rows.size(1) >= action_dim,
+              "WithActionNoise: expected rows [N, >= ", action_dim, "], got ", rows.sizes());
+  const int64_t n = rows.size(0), d = rows.size(1);
+  torch::Tensor noise = torch::empty({n, action_dim});
+  float* p = noise.data_ptr<float>();
+  for (int64_t i = 0; i < n * action_dim; ++i) p[i] = static_cast<float>(rng.Normal(0.0, std));
+  const torch::Tensor actions = (rows.slice(1, d - action_dim) + noise).clamp(-1.0, 1.0);
+  return torch::cat({rows.slice(1, 0, d - action_dim), actions}, 1);
+}
+
 }  // namespace cfgail::gail

@@ -60,15 +60,18 @@ torch::Tensor GradientPenalty(const std::function<torch::Tensor(const torch::Ten
 }
 
 // logits [B, 1] -> [B, 1]
-torch::Tensor LogitsToReward(const torch::Tensor& logits, RewardTransform transform, double clip) {
+torch::Tensor LogitsToReward(const torch::Tensor& logits, RewardTransform transform, double clip,
+                             double eps) {
   switch (transform) {
     case RewardTransform::kProb:
       return torch::sigmoid(logits);
     case RewardTransform::kLogProb:
-      // log sigmoid(l) = -softplus(-l), in [-clip, 0]
+      // log sigmoid(l) = -softplus(-l), in [-clip, 0]; log(sigmoid(l) + eps) with eps
+      if (eps > 0) return torch::log(torch::sigmoid(logits) + eps).clamp(-clip, clip);
       return (-F::softplus(-logits)).clamp_min(-clip);
     case RewardTransform::kNegLog1m:
-      // -log(1 - sigmoid(l)) = softplus(l), in [0, clip]
+      // -log(1 - sigmoid(l)) = softplus(l), in [0, clip]; -log(1 - sigmoid(l) + eps) with eps
+      if (eps > 0) return (-torch::log(1.0 - torch::sigmoid(logits) + eps)).clamp(-clip, clip);
       return F::softplus(logits).clamp_max(clip);
   }
   throw Error("reward transform: unknown enum value " +

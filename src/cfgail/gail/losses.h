@@ -38,8 +38,10 @@ torch::Tensor MismatchedGoalRows(const torch::Tensor& s, const torch::Tensor& g,
 torch::Tensor GradientPenalty(const std::function<torch::Tensor(const torch::Tensor&)>& logits,
                               const torch::Tensor& expert_in, const torch::Tensor& policy_in);
 
-// Reward from logits [B, 1] -> [B, 1].
-torch::Tensor LogitsToReward(const torch::Tensor& logits, RewardTransform transform, double clip);
+// Reward from logits [B, 1] -> [B, 1]. With eps > 0 the log transforms are log(D + eps) and
+// -log(1 - D + eps) (GoalGAIL's code: log(sigmoid(l) + 1e-8)); clip bounds |r| either way.
+torch::Tensor LogitsToReward(const torch::Tensor& logits, RewardTransform transform, double clip,
+                             double eps = 0.0);
 
 }  // namespace cfgail::gail
 

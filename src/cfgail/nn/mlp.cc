@@ -241,3 +241,10 @@ void FastMlp::Forward(const float* in, float* out) const {
 }
 
 }  // namespace cfgail::nn
+
+namespace cfgail {
+const std::vector<std::string>& EnumNames<nn::Activation>::Get() {
+  static const std::vector<std::string> names = {"relu", "tanh"};
+  return names;
+}
+}  // namespace cfgail

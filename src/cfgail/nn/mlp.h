@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "cfgail/core/config_fields.h"
+
 namespace cfgail::nn {
 
 enum class Activation { kRelu, kTanh };
@@ -67,3 +69,10 @@ class FastMlp {
 };
 
 }  // namespace cfgail::nn
+
+namespace cfgail {
+template <>
+struct EnumNames<nn::Activation> {
+  static const std::vector<std::string>& Get();  // "relu", "tanh"
+};
+}  // namespace cfgail

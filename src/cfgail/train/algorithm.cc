@@ -68,10 +68,12 @@ void RunAlgorithm1(RunState& run, int last_epoch, const EpochEnd& end, ProgressL
       // SCM finetuning: D_SCM <- D_E u D_pi, updates of eq. 4 and eq. 5
       means.Add(agent.FinetuneScm(R, D_E));
       // counterfactuals D_pi^cf (eq. 6, per D batch) and the reward update: minimise eq. 8
-      // (eq. 7 for goalgail)
-      means.Add(agent.UpdateDiscriminator(R, D_E, run.cf_rng));
-      // policy update: the Q-function on eq. 9, pi on eq. 10
+      // (eq. 7 for goalgail); then the policy update: the Q-function on eq. 9, pi on eq. 10 (in
+      // the other order under cycle_order "policy-then-d")
+      const bool d_first = c.cycle_order == CycleOrder::kDiscriminatorFirst;
+      if (d_first) means.Add(agent.UpdateDiscriminator(R, D_E, run.cf_rng));
       means.Add(agent.UpdatePolicy(R, D_E));
+      if (!d_first) means.Add(agent.UpdateDiscriminator(R, D_E, run.cf_rng));
       update_s += SecondsSince(update_start);
       if (progress) {
         progress->Update(++cycles_done, ProgressText(run, (cycle + 1) * c.updates_per_cycle /

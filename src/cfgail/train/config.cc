@@ -2,6 +2,7 @@
 
 #include "cfgail/core/error.h"
 #include "cfgail/env/goal_env.h"
+#include "cfgail/train/presets.h"
 
 namespace cfgail::train {
 namespace {
@@ -20,6 +21,14 @@ void Require(bool ok, const std::string& key, const std::string& expected, const
 namespace cfgail {
 const std::vector<std::string>& EnumNames<train::PolicyInput>::Get() {
   static const std::vector<std::string> names = {"state-goal-motivator", "motivator"};
+  return names;
+}
+const std::vector<std::string>& EnumNames<train::TargetClip>::Get() {
+  static const std::vector<std::string> names = {"reward-range", "nonpositive"};
+  return names;
+}
+const std::vector<std::string>& EnumNames<train::CycleOrder>::Get() {
+  static const std::vector<std::string> names = {"d-then-policy", "policy-then-d"};
   return names;
 }
 }  // namespace cfgail
@@ -57,6 +66,9 @@ void TrainConfig::Validate() const {
   Require(random_eps >= 0 && random_eps <= 1, "random_eps", "in [0, 1]", random_eps);
   Require(future_p >= 0 && future_p <= 1, "future_p", "in [0, 1]", future_p);
   Require(expert_mix >= 0 && expert_mix <= (1 << 20), "expert_mix", "in [0, 1048576]", expert_mix);
+  Require(success_reward >= 0, "success_reward", ">= 0", success_reward);
+  Require(d_reward_weight >= 0, "d_reward_weight", ">= 0", d_reward_weight);
+  if (!preset.empty()) CheckPreset(preset, method);
   for (int e : trajectory_epochs) {
     Require(e >= 1 && e <= epochs, "trajectory_epochs", "epochs in [1, epochs]", e);
   }
@@ -105,6 +117,12 @@ void ApplyOverride(Json& config, const std::string& assignment) {
     value = Json::parse(text);
   } catch (const nlohmann::json::exception&) {
     value = text;  // a bare word (or a number JSON cannot hold, e.g. 1e999) is a string
+  }
+  // a preset's keys at once (presets.h)
+  if (path == "preset") {
+    if (!value.is_string()) throw Error("--set '" + assignment + "': expected a preset name");
+    ApplyPreset(config, value.get<std::string>());
+    return;
   }
   // walk "a.b.c", creating objects on the way
   Json* node = &config;

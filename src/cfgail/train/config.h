@@ -26,6 +26,16 @@ const std::vector<std::string>& MethodNames();
 // or m alone as the text of section 4.3 says ("motivator"); m = e_m(s, g, mu_u*).
 enum class PolicyInput { kStateGoalMotivator, kMotivator };
 
+// How DDPG's target y of the D-rewarded methods is clipped: to the range the reward can take over
+// the horizon, [r_min, r_max] / (1 - gamma) ("reward-range"), or to (-inf, 0] ("nonpositive",
+// GoalGAIL's code: with the success term a success step's target is 0, the best a state can get).
+enum class TargetClip { kRewardRange, kNonPositive };
+
+// The order of the two updates in a cycle of Algorithm 1 (after the rollouts and the SCM
+// finetuning): D then the policy ("d-then-policy", the paper), or the policy then D
+// ("policy-then-d", GoalGAIL's code).
+enum class CycleOrder { kDiscriminatorFirst, kPolicyFirst };
+
 // The discriminator defaults of GoalGAIL: the gradient penalty with lambda 10 and 20 batches of
 // 256 per cycle.
 inline gail::DiscriminatorConfig GoalGailDiscriminator() {
@@ -66,8 +76,18 @@ struct TrainConfig {
   // stop on success a positive reward teaches the agent to avoid the goal, and without it D
   // alone did not learn FetchReach here (see results/), so `d` is an option, not the default.
   gail::RewardTransform reward = gail::RewardTransform::kLogProb;  // d | log-d | neg-log-1m-d
+  // the reward of goalgail and cf-goalgail, row by row (after relabelling):
+  //   r = success_reward * 1[|g - ag'| <= the env's distance_threshold] + d_reward_weight * T(D)
+  // with T the `reward` transform. success_reward > 0 puts the env's success signal into the
+  // reward (GoalGAIL's code): imitation from demos alone no longer.
+  double success_reward = 0.0;
+  double d_reward_weight = 1.0;
+  TargetClip target_clip = TargetClip::kRewardRange;
   int expert_mix = 0;              // expert transitions appended to each DDPG batch
   bool stop_bootstrap_on_success = true;  // y = r where the (relabelled) goal is reached
+  CycleOrder cycle_order = CycleOrder::kDiscriminatorFirst;
+  // the named preset (presets.h) whose keys this config was started with; "" for none
+  std::string preset;
 
   // the paper's method (cf-goalgail); its counterfactual keys are the SCM's (scm.cf_*)
   PolicyInput policy_input = PolicyInput::kStateGoalMotivator;
@@ -92,8 +112,11 @@ struct TrainConfig {
     visit("test_episodes", c.test_episodes), visit("buffer_episodes", c.buffer_episodes);
     visit("noise_eps", c.noise_eps), visit("random_eps", c.random_eps);
     visit("future_p", c.future_p), visit("demos", c.demos), visit("num_demos", c.num_demos);
-    visit("reward", c.reward), visit("expert_mix", c.expert_mix);
+    visit("reward", c.reward), visit("success_reward", c.success_reward);
+    visit("d_reward_weight", c.d_reward_weight), visit("target_clip", c.target_clip);
+    visit("expert_mix", c.expert_mix);
     visit("stop_bootstrap_on_success", c.stop_bootstrap_on_success);
+    visit("cycle_order", c.cycle_order), visit("preset", c.preset);
     visit("policy_input", c.policy_input), visit("reward_samples", c.reward_samples);
     visit("trajectory_epochs", c.trajectory_epochs), visit("normaliser", c.normaliser);
     visit("ddpg", c.ddpg), visit("discriminator", c.discriminator), visit("scm", c.scm);
@@ -111,7 +134,8 @@ struct TrainConfig {
 
 // Applies "a.b=value" (value parsed as JSON, else taken as a string) to a config JSON object.
 // "bf16=true" is short for ddpg.bf16_matmul, discriminator.bf16_matmul and scm.bf16_matmul:
-// every network's hidden-layer products in bfloat16.
+// every network's hidden-layer products in bfloat16. "preset=NAME" sets every key of that preset
+// and "preset" itself (presets.h).
 void ApplyOverride(Json& config, const std::string& assignment);
 
 }  // namespace cfgail::train
@@ -124,5 +148,13 @@ struct EnumNames<train::Method> {
 template <>
 struct EnumNames<train::PolicyInput> {
   static const std::vector<std::string>& Get();
+};
+template <>
+struct EnumNames<train::TargetClip> {
+  static const std::vector<std::string>& Get();  // "reward-range", "nonpositive"
+};
+template <>
+struct EnumNames<train::CycleOrder> {
+  static const std::vector<std::string>& Get();  // "d-then-policy", "policy-then-d"
 };
 }  // namespace cfgail

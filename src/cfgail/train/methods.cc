@@ -1,6 +1,9 @@
 #include "cfgail/train/methods.h"
 
+#include <algorithm>
+#include <cmath>
 #include <functional>
+#include <limits>
 #include <map>
 
 #include "cfgail/core/error.h"
@@ -41,21 +44,33 @@ Rows NormaliseRows(const rl::TransitionBatch& b, const nn::Normaliser& obs_norm,
   return r;
 }
 
-// DDPG's target bounds follow the reward's range, in units of 1/(1-gamma): [-1, 0] for the
-// sparse env reward and log D, [0, 1] for D, [0, clip] for -log(1 - D)
+// DDPG's target bounds for the D-rewarded methods, in units of the horizon 1/(1-gamma): the range
+// of success_reward * success + d_reward_weight * T(D), with T(D) in [0, 1] for D, [-c, 0] for
+// log D and [0, c] for -log(1 - D), c the reward clip (or -ln eps when smaller); or (-inf, 0]
+// (target_clip "nonpositive")
 rl::DdpgConfig DdpgConfigForReward(const TrainConfig& c) {
   rl::DdpgConfig d = c.ddpg;
+  if (c.target_clip == TargetClip::kNonPositive) {
+    d.clip_target_low = -std::numeric_limits<double>::infinity(), d.clip_target_high = 0.0;
+    return d;
+  }
+  const gail::DiscriminatorConfig& disc = c.discriminator;
+  const double clip =
+      disc.reward_eps > 0 ? std::min(disc.reward_clip, -std::log(disc.reward_eps)) : disc.reward_clip;
+  double low = 0.0, high = 0.0;  // of T(D)
   switch (c.reward) {
     case gail::RewardTransform::kProb:
-      d.clip_target_low = 0.0, d.clip_target_high = 1.0;
+      low = 0.0, high = 1.0;
       break;
     case gail::RewardTransform::kLogProb:
-      d.clip_target_low = -c.discriminator.reward_clip, d.clip_target_high = 0.0;
+      low = -clip, high = 0.0;
       break;
     case gail::RewardTransform::kNegLog1m:
-      d.clip_target_low = 0.0, d.clip_target_high = c.discriminator.reward_clip;
+      low = 0.0, high = clip;
       break;
   }
+  d.clip_target_low = c.d_reward_weight * low;
+  d.clip_target_high = c.d_reward_weight * high + c.success_reward;
   return d;
 }
 
@@ -140,39 +155,50 @@ Metrics Learner::FinetuneScm(rl::ReplayBuffer&, rl::ReplayBuffer&) { return {}; 
 
 Metrics Learner::UpdateDiscriminator(rl::ReplayBuffer&, rl::ReplayBuffer&, Rng&) { return {}; }
 
+rl::TransitionBatch Learner::SamplePolicyTransitions(rl::ReplayBuffer& policy,
+                                                    rl::ReplayBuffer* expert) const {
+  // batch_size rows of R relabelled at future_p, then expert_mix rows of D_E relabelled alike
+  rl::TransitionBatch b = policy.Sample(config_.batch_size, config_.future_p, env_reward_);
+  if (config_.expert_mix > 0 && expert) {
+    Append(b, expert->Sample(config_.expert_mix, config_.future_p, env_reward_));
+  }
+  return b;
+}
+
+rl::DdpgBatch Learner::PolicyBatch(const Rows& r) {
+  // eq. 9's target uses the method's reward and the actor's input at s'
+  rl::DdpgBatch batch;
+  {
+    ScopedPhase phase("policy/actor_inputs");
+    batch.actor_in = ActorIn(r.s, r.g);
+    batch.next_actor_in = ActorIn(r.s_next, r.g);
+    batch.critic_in = torch::cat({r.s, r.g}, 1);
+    batch.next_critic_in = torch::cat({r.s_next, r.g}, 1);
+    batch.actions = r.a;
+    if (config_.stop_bootstrap_on_success) {
+      batch.stop_bootstrap = (r.r_env == 0).to(torch::kFloat32);
+    }
+  }
+  ScopedPhase phase("policy/reward");
+  batch.rewards = Reward(r);
+  return batch;
+}
+
 Metrics Learner::UpdatePolicy(rl::ReplayBuffer& policy, rl::ReplayBuffer* expert) {
   const TrainConfig& c = config_;
   MetricMeans mean;
   for (int k = 0; k < c.updates_per_cycle; ++k) {
-    // a batch of R, relabelled at future_p, with expert_mix expert rows appended
+    // a batch of R with expert_mix expert rows, and the expert rows of the BC term
     Rows r, e;
     {
       ScopedPhase phase("policy/sampling");
-      rl::TransitionBatch b = policy.Sample(c.batch_size, c.future_p, env_reward_);
-      if (c.expert_mix > 0 && expert) {
-        Append(b, expert->Sample(c.expert_mix, c.future_p, env_reward_));
-      }
-      r = Normalise(b);
+      r = Normalise(SamplePolicyTransitions(policy, expert));
       if (c.ddpg.bc_weight > 0 && expert) e = Sample(*expert, c.batch_size, c.future_p);
     }
-    // eq. 9's target uses the method's reward and the actor's input at s'
-    rl::DdpgBatch batch;
-    {
-      ScopedPhase phase("policy/actor_inputs");
-      batch.actor_in = ActorIn(r.s, r.g);
-      batch.next_actor_in = ActorIn(r.s_next, r.g);
-      batch.critic_in = torch::cat({r.s, r.g}, 1);
-      batch.next_critic_in = torch::cat({r.s_next, r.g}, 1);
-      batch.actions = r.a;
-      if (c.stop_bootstrap_on_success) batch.stop_bootstrap = (r.r_env == 0).to(torch::kFloat32);
-      if (e.n > 0) {
-        batch.bc_actor_in = ActorIn(e.s, e.g);
-        batch.bc_actions = e.a;
-      }
-    }
-    {
-      ScopedPhase phase("policy/reward");
-      batch.rewards = Reward(r);
+    rl::DdpgBatch batch = PolicyBatch(r);
+    if (e.n > 0) {
+      batch.bc_actor_in = ActorIn(e.s, e.g);
+      batch.bc_actions = e.a;
     }
     // eq. 9 (critic) and eq. 10 (actor)
     const rl::DdpgMetrics m = ddpg_.Update(batch);
@@ -233,29 +259,47 @@ GoalGail::GoalGail(const TrainConfig& config, AgentDims dims, rl::RewardFn env_r
       disc_(std::make_unique<gail::Discriminator>(dims.obs + dims.goal + dims.action,
                                                   config.discriminator, world)) {}
 
+// r = success_reward * success + d_reward_weight * T(D(s, g, a)), success where the relabelled
+// goal is reached (r_env = 0): [B, 1]
 torch::Tensor GoalGail::Reward(const Rows& rows) {
-  return disc_->Reward(gail::JoinTuples(rows.Tuples()), transform_);
+  torch::Tensor r = disc_->Reward(gail::JoinTuples(rows.Tuples()), transform_);
+  if (config_.d_reward_weight != 1.0) r = config_.d_reward_weight * r;
+  if (config_.success_reward != 0.0) {
+    r = r + config_.success_reward * (rows.r_env == 0).to(torch::kFloat32);
+  }
+  return r;
+}
+
+gail::DiscriminatorBatch GoalGail::DiscriminatorBatchFor(rl::ReplayBuffer& policy,
+                                                         rl::ReplayBuffer& expert, Rng& rng) {
+  // the expert side relabelled at D's share, the policy side alike or with its own goals
+  const gail::DiscriminatorConfig& c = disc_->Config();
+  Rows p, e;
+  {
+    ScopedPhase phase("d/sampling");
+    p = Sample(policy, c.batch_size,
+               c.policy_goals == gail::PolicyGoals::kOwn ? 0.0 : c.relabel_p);
+    e = Sample(expert, c.batch_size, c.relabel_p);
+  }
+  // eq. 8's batch (eq. 7 without counterfactual rows)
+  const torch::Tensor counterfactuals = CounterfactualRows(p, e, rng);
+  ScopedPhase phase("d/batch");
+  gail::DiscriminatorBatch batch =
+      gail::AssembleBatch(e.Tuples(), p.Tuples(), counterfactuals, c.mismatch_p);
+  // both sides' actions blurred alike, so that D cannot tell them by their noise
+  if (c.action_noise > 0) {
+    batch.expert_in = gail::WithActionNoise(batch.expert_in, dims_.action, c.action_noise, rng);
+    batch.policy_in = gail::WithActionNoise(batch.policy_in, dims_.action, c.action_noise, rng);
+  }
+  return batch;
 }
 
 Metrics GoalGail::UpdateDiscriminator(rl::ReplayBuffer& policy, rl::ReplayBuffer& expert,
                                       Rng& rng) {
-  // both sides' goals relabelled with future achieved goals at D's own share
-  const gail::DiscriminatorConfig& c = disc_->Config();
   MetricMeans mean;
-  for (int k = 0; k < c.updates_per_cycle; ++k) {
-    Rows p, e;
-    {
-      ScopedPhase phase("d/sampling");
-      p = Sample(policy, c.batch_size, c.relabel_p);
-      e = Sample(expert, c.batch_size, c.relabel_p);
-    }
-    // eq. 8's batch (eq. 7 without counterfactual rows), then one step of D on it
-    const torch::Tensor counterfactuals = CounterfactualRows(p, e, rng);
-    gail::DiscriminatorBatch batch;
-    {
-      ScopedPhase phase("d/batch");
-      batch = gail::AssembleBatch(e.Tuples(), p.Tuples(), counterfactuals, c.mismatch_p);
-    }
+  for (int k = 0; k < disc_->Config().updates_per_cycle; ++k) {
+    // one step of D on eq. 8's batch
+    const gail::DiscriminatorBatch batch = DiscriminatorBatchFor(policy, expert, rng);
     const gail::DiscriminatorMetrics m = disc_->Update(batch.expert_in, batch.policy_in);
     mean.Add("gail/loss", m.loss);
     mean.Add("gail/accuracy", m.accuracy);

@@ -72,6 +72,13 @@ class Learner {
   // The policy update: DDPG's critic on eq. 9 and actor on eq. 10, then the target networks.
   // `expert` (may be null) feeds the optional expert_mix rows and behaviour-cloning term.
   Metrics UpdatePolicy(rl::ReplayBuffer& policy, rl::ReplayBuffer* expert);
+  // One update's transitions: batch_size of `policy`, then expert_mix of `expert` (when not
+  // null), both relabelled at future_p: [batch_size (+ expert_mix)] rows, raw.
+  rl::TransitionBatch SamplePolicyTransitions(rl::ReplayBuffer& policy,
+                                              rl::ReplayBuffer* expert) const;
+  // DDPG's batch for normalised rows: actor and critic inputs at s and s', the method's reward
+  // [B, 1] and the bootstrap stop at success (stop_bootstrap_on_success); no BC rows.
+  rl::DdpgBatch PolicyBatch(const Rows& rows);
 
   // Counterfactual goals g' for the rows of `source` and the actions the method would take for
   // them: here the plain policy's pi(s, g') (no abduction; m_prime undefined).
@@ -108,7 +115,7 @@ class Learner {
 };
 
 // GoalGAIL (Ding et al. 2019): Learner with the reward r = D(s, g, a) learned on eq. 7 against
-// expert tuples relabelled like the policy's.
+// expert tuples relabelled like the policy's (optionally with the env's success term: Reward).
 class GoalGail : public Learner {
  public:
   GoalGail(const TrainConfig& config, AgentDims dims, rl::RewardFn env_reward,
@@ -118,6 +125,11 @@ class GoalGail : public Learner {
   Metrics UpdateDiscriminator(rl::ReplayBuffer& policy, rl::ReplayBuffer& expert,
                               Rng& rng) override;
   gail::Discriminator* Discriminator() override { return disc_.get(); }
+  // One update's two sides (eq. 7, eq. 8 with counterfactual rows): expert and policy tuples
+  // sampled as the discriminator config says, counterfactuals and mismatched rows added, and
+  // both sides' actions noised (discriminator.action_noise).
+  gail::DiscriminatorBatch DiscriminatorBatchFor(rl::ReplayBuffer& policy,
+                                                 rl::ReplayBuffer& expert, Rng& rng);
   // A freshly initialised D (torch's global RNG) with `config` in place of the current one.
   void ResetDiscriminator(const gail::DiscriminatorConfig& config);
 
