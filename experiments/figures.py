@@ -6,7 +6,9 @@
 Every folder under RESULTS_DIR (default results/) with a config.json and a progress.csv is a run.
 Runs are grouped by their resolved config: task, number of demos, and a label made of the method
 and the config keys (dotted where nested; scm.cf_* read as cf_*) in which a run differs from the
-value most of its method's runs hold, e.g. 'cf-goalgail cf_sigma=0.1'. It writes, per task,
+value most of its method's runs hold, e.g. 'cf-goalgail cf_sigma=0.1'; a run of a preset is
+labelled by it and compared with its method's runs of that preset ('cf-goalgail cf_source=expert
+preset=goalgail-authors'). It writes, per task,
 into FIGURES_DIR (default RESULTS_DIR/figures), each PNG with a CSV of what it plots:
   fig4_<task>.png      test success against env steps, the 10-demo groups (paper Fig. 4), her in
                        a panel of its own
@@ -28,6 +30,8 @@ into FIGURES_DIR (default RESULTS_DIR/figures), each PNG with a CSV of what it p
                        runs in the number of epochs alone (trained on towards convergence)
   bf16_<task>.png      test success of each imitation method's 10-demo runs in float32 and with
                        `--set bf16=true`, where both ran
+  presets_<task>.png   test success of the 10-demo runs of each preset (`cfgail train --preset`,
+                       labelled 'preset=NAME') beside the imitation methods' usual runs
 and SUMMARY.md (default RESULTS_DIR/SUMMARY.md) with one table per task and demo count, one of the
 paper's claims (Fig. 4-7 and the expert as counterfactual source: both sides' numbers, Welch's and
 the paired test by seed, the confidence interval of the difference, the smallest detectable
@@ -53,7 +57,8 @@ FIGURES = [("fig4", curves.figure_4), ("fig5", rewards.figure_5), ("fig6", episo
            ("fig7", demos.figure_7), ("cf_quality", curves.figure_cf_quality),
            ("ablation", curves.figure_ablation), ("goal_probe", probe.figure_goal_probe),
            ("goal_probe_demos", probe.figure_goal_probe_demos),
-           ("converge", curves.figure_converge), ("bf16", precision.figure_bf16)]
+           ("converge", curves.figure_converge), ("bf16", precision.figure_bf16),
+           ("presets", curves.figure_presets)]
 
 
 def summary_tables(task, by_demos):

@@ -10,7 +10,7 @@ import numpy as np
 
 from figlib.episodes import eval_episodes
 from figlib.rewards import reward_epochs, reward_samples
-from figlib.runs import final_success, longer_groups, read_config
+from figlib.runs import final_success, group_of, longer_groups, read_config
 from figlib.stats import ALPHA, POWER, mean_std_text, paired, welch
 from plot_curves import read_progress
 
@@ -168,6 +168,10 @@ def claim_lines(task, by_demos):
     # the expert demonstrations as counterfactual source (section 4.2's text), at every count
     for count in sorted(base):
         rows += expert_source_rows(by_demos.get(count, {}), base[count], count)
+    # the same claims on each preset's base (cfgail train --preset)
+    for count in sorted(by_demos):
+        if count > 0:
+            rows += preset_rows(by_demos[count], count)
     if not rows:
         return []
     return [f"### {task}: the paper's claims", "",
@@ -187,13 +191,17 @@ def claim_lines(task, by_demos):
             "|---|---|---|---|---|---|---|---|---|"] + rows + [""]
 
 
-def expert_source_rows(labels, methods, count):
+def expert_source_rows(labels, methods, count, preset=None):
     """Rows of cf_source=expert (section 4.2's text) against goalgail and cf_source=policy at
     `count` demos: final success and learning speed, and Fig. 5's claim against goalgail;
-    labels are the count's groups, methods its base groups by method."""
+    labels are the count's groups, methods its base groups by method (of `preset`'s runs when
+    given, a preset's JSON name)."""
+    in_preset = {} if preset is None else {"preset": preset}
     expert = [(l, runs) for l, runs in labels.items()
-              if l.method == "cf-goalgail" and l.diffs == {"cf_source": json.dumps("expert")}]
-    at = "" if count == 10 else f" at {count} demos"
+              if l.method == "cf-goalgail" and l.diffs == {"cf_source": json.dumps("expert"),
+                                                           **in_preset}]
+    at = ("" if count == 10 else f" at {count} demos") + \
+        ("" if preset is None else f" on {json.loads(preset)}")
     gg = ("goalgail", methods.get("goalgail"))
     rows = []
     for source in expert:
@@ -209,6 +217,32 @@ def expert_source_rows(labels, methods, count):
             rows += comparison_rows(source, gg, [
                 (f"Fig. 5 with cf_source=expert{at}: counterfactuals pull D on expert data down",
                  -1, expert_d_measure)])
+    return rows
+
+
+def preset_rows(labels, count):
+    """Rows of the claims on the base of each preset whose runs are among `labels` (a count's
+    groups): Fig. 4's and Fig. 5's claims, the expert as counterfactual source, and the preset's
+    goalgail against the usual goalgail."""
+    rows = []
+    at = "" if count == 10 else f" at {count} demos"
+    for preset in sorted({l.diffs["preset"] for l in labels if set(l.diffs) == {"preset"}}):
+        name = json.loads(preset)
+        methods = {l.method: runs for l, runs in labels.items() if l.diffs == {"preset": preset}}
+        cf, gg = methods.get("cf-goalgail"), methods.get("goalgail")
+        if cf and gg:
+            rows += comparison_rows(("cf-goalgail", cf), ("goalgail", gg), [
+                (f"Fig. 4 on {name}{at}: cf-goalgail reaches a higher final success", 1,
+                 final_measure),
+                (f"Fig. 4 on {name}{at}: cf-goalgail learns faster", 1, auc_measure),
+                (f"Fig. 5 on {name}{at}: counterfactuals pull D on expert data down", -1,
+                 expert_d_measure)])
+        rows += expert_source_rows(labels, methods, count, preset)
+        usual = group_of(labels, "goalgail", {})
+        if gg and usual:
+            rows += comparison_rows((f"goalgail on {name}", gg), ("goalgail", usual), [
+                (f"goalgail on {name}{at} ahead of goalgail on cfgail's base", 1,
+                 final_measure)])
     return rows
 
 

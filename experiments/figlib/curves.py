@@ -59,15 +59,26 @@ def success_figure(groups, title, out):
 
 def figure_ablation(task, by_demos, out):
     """Variants of the imitation methods beside their defaults, 10 demos (the runs trained for
-    longer and the bf16 runs have figures of their own)."""
+    longer, the bf16 runs and a preset's runs have figures of their own)."""
     labels = by_demos.get(10, {})
     longer = dict(longer_groups(by_demos, 10))
     variants = [l for l in labels if l.diffs and l.method in IMITATION and l not in longer
-                and l.diffs != BF16]
+                and l.diffs != BF16 and "preset" not in l.diffs]
     if not variants:
         return False
     groups = [(l, labels[l]) for l in ordered(labels) if l in variants or l in IMITATION]
     return success_figure(groups, f"{task}: ablations, 10 demos", out)
+
+
+def figure_presets(task, by_demos, out):
+    """Test success of the runs of each preset (cfgail train --preset) beside the imitation
+    methods' usual runs, 10 demos."""
+    labels = by_demos.get(10, {})
+    presets = [l for l in labels if "preset" in l.diffs]
+    if not presets:
+        return False
+    groups = [(l, labels[l]) for l in ordered(labels) if l in presets or l in IMITATION]
+    return success_figure(groups, f"{task}: preset bases beside cfgail's, 10 demos", out)
 
 
 def figure_converge(task, by_demos, out):

@@ -35,7 +35,10 @@ def read_config(run):
 # config keys that cfgail gained after runs were committed, with the value the older runs,
 # which lack them, ran with
 ADDED_KEYS = {"ranks": "1", "ddpg.bf16_matmul": "false", "discriminator.bf16_matmul": "false",
-              "scm.bf16_matmul": "false"}
+              "scm.bf16_matmul": "false", "success_reward": "0.0", "d_reward_weight": "1.0",
+              "target_clip": '"reward-range"', "cycle_order": '"d-then-policy"', "preset": '""',
+              "discriminator.activation": '"relu"', "discriminator.reward_eps": "0.0",
+              "discriminator.policy_goals": '"relabelled"', "discriminator.action_noise": "0.0"}
 
 
 def flat_config(config, prefix=""):
@@ -86,14 +89,20 @@ def most(values, count):
     return [v for v in values if count(v) == top]
 
 
+def family(config):
+    """A flat config's method and preset (JSON values): the runs whose usual values a run's are
+    compared with, so that a preset's runs are labelled by the preset, not by each of its keys."""
+    return config["method"], config["preset"]
+
+
 def usual_values(configs):
-    """{method: {key: JSON value}} of flat configs: per key, the value most of the method's runs
-    that have the key hold; a tie goes to the tied value most runs of all methods hold, and a key
-    still tied has no usual value (it labels no run)."""
+    """{family: {key: JSON value}} of flat configs: per key, the value most of the family's runs
+    that have the key hold; a tie goes to the tied value most runs of all families hold, and a
+    key still tied has no usual value (it labels no run)."""
     everywhere = collections.Counter((k, v) for c in configs for k, v in c.items())
     usual = {}
-    for method in {c["method"] for c in configs}:
-        counts = collections.Counter((k, v) for c in configs if c["method"] == method
+    for method in {family(c) for c in configs}:
+        counts = collections.Counter((k, v) for c in configs if family(c) == method
                                      for k, v in c.items() if k not in PLACE_KEYS)
         values = collections.defaultdict(list)
         for key, value in counts:
@@ -109,16 +118,19 @@ def usual_values(configs):
 
 
 def group_runs(runs):
-    """{task: {num_demos: {Label: [run, ...]}}} from each run's config.json, labelled by the keys
-    in which it differs from the usual values of its method's runs (usual_values)."""
+    """{task: {num_demos: {Label: [run, ...]}}} from each run's config.json, labelled by its
+    preset, if any, and the keys in which it differs from the usual values of its method's runs
+    of that preset (usual_values)."""
     configs = {run: flat_config(read_config(run)) for run in runs}
     usual = usual_values(list(configs.values()))
     groups = collections.defaultdict(lambda: collections.defaultdict(dict))
     for run, config in configs.items():
         method = json.loads(config["method"])
-        reference = usual[config["method"]]
-        label = Label(method, {k: v for k, v in config.items()
-                               if k in reference and v != reference[k]})
+        reference = usual[family(config)]
+        diffs = {k: v for k, v in config.items() if k in reference and v != reference[k]}
+        if json.loads(config["preset"]):
+            diffs["preset"] = config["preset"]
+        label = Label(method, diffs)
         demos = 0 if method == "her" else read_config(run)["num_demos"]
         groups[read_config(run)["env"]][demos].setdefault(label, []).append(run)
     return groups

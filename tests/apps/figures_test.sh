@@ -129,6 +129,11 @@ run cf-goalgail/push-source-expert-s1 cf-goalgail 10 1 0.8 0.80 '"demos": "runs/
 # seeds: paired differences +0.05 and -0.05)
 bf16='"cf_source": "policy", "cf_sigma": 0.05, "ddpg": {"bf16_matmul": true}, "discriminator": {"bf16_matmul": true}, "scm": {"bf16_matmul": true}'
 run goalgail/push-bf16-s0 goalgail 10 0 0.5 0.45 "$bf16"; run goalgail/push-bf16-s1 goalgail 10 1 0.5 0.45 "$bf16"
+# runs of a preset: labelled by it, not by its keys, and compared with their method's runs of
+# the same preset (cf-goalgail evaluated 0.65 and 0.75 against goalgail's 0.6 and 0.7)
+authors='"preset": "goalgail-authors", "success_reward": 1.0, "cycle_order": "policy-then-d", "cf_source": "policy", "cf_sigma": 0.05'
+run goalgail/push-authors-s0 goalgail 10 0 0.6 0.60 "$authors"; run goalgail/push-authors-s1 goalgail 10 1 0.7 0.70 "$authors"
+run cf-goalgail/push-authors-s0 cf-goalgail 10 0 0.6 0.65 "$authors"; run cf-goalgail/push-authors-s1 cf-goalgail 10 1 0.7 0.75 "$authors"
 run her/push-s0 her 10 0 0.2 0.10
 run goalgail/push-d5-s0 goalgail 5 0 0.3 0.30
 run cf-goalgail/push-d5-s0 cf-goalgail 5 0 0.5 0.50
@@ -185,6 +190,13 @@ grep -q "| cf-goalgail cf_sigma=0.1 | 2 |" "$summary"
 grep -q "| cf-goalgail cf_source=expert | 2 |" "$summary"
 grep -q "| goalgail epochs=4 | 2 | 4 |" "$summary"
 grep -q "| her | 1 | 2 | 0.20 | 0.15 |" "$summary"
+grep -q "| goalgail preset=goalgail-authors | 2 | 2 | 0.65 +- 0.07 |" "$summary"
+grep -q "| cf-goalgail preset=goalgail-authors | 2 | 2 | 0.65 +- 0.07 |" "$summary"
+if grep -q "success_reward=\|cycle_order=" "$summary"; then
+  echo "figures: a preset's runs labelled by its keys" >&2; exit 1
+fi
+grep -q "| Fig. 4 on goalgail-authors: cf-goalgail reaches a higher final success | evaluated success (100 episodes) | cf-goalgail: 0.700 +- 0.071 (2) | goalgail: 0.650 +- 0.071 (2) | +0.050 \[+0.050, +0.050\] (paired, 2 seeds) |" "$summary"
+grep -q "| goalgail on goalgail-authors ahead of goalgail on cfgail's base | evaluated success (100 episodes) | goalgail on goalgail-authors: 0.650 +- 0.071 (2) | goalgail: 0.450 +- 0.071 (2) | +0.200 \[+0.200, +0.200\] (paired, 2 seeds) |" "$summary"
 # bf16 against float32, paired by seed: mean difference 0, sample std 0.0707, se 0.05, so the
 # interval is +- 12.706 x 0.05 = 0.635
 grep -q "^### FetchPush: bf16 against float32" "$summary"
@@ -216,13 +228,16 @@ grep -q "^### FetchPush, 10 demos: towards convergence" "$summary"
 grep -q "| goalgail epochs=4 | 2 | 4 | 4 | 0.600 +- 0.000 | \[+0.600, +0.600\] | still rising | 0 of 2 identical (largest difference 0.2) |" "$summary"
 grep -q "| cf-goalgail epochs=4 | 2 | 4 | 4 | 0.540 +- 0.042 | \[+0.159, +0.921\] | still rising | 2 of 2 identical |" "$summary"
 grep -q "^## FetchPush, 5 demos" "$summary"
-for f in fig4_push fig5_push fig6_push fig7_push cf_quality_push ablation_push converge_push bf16_push; do
+for f in fig4_push fig5_push fig6_push fig7_push cf_quality_push ablation_push converge_push bf16_push presets_push; do
   [ -s "$work/results/figures/$f.png" ] && [ -s "$work/results/figures/$f.csv" ] ||
     { echo "figures: $f.png/.csv missing" >&2; exit 1; }
 done
 # the bf16 runs in a figure of their own beside their float32 twins, not among the ablations
 grep -q "^goalgail bf16,2000,0.5,0.0" "$work/results/figures/bf16_push.csv"
 grep -q "^goalgail float32,2000,0.5,0.141421" "$work/results/figures/bf16_push.csv"
+if grep -q "preset" "$work/results/figures/ablation_push.csv"; then
+  echo "figures: a preset's runs among the ablations" >&2; exit 1
+fi
 if grep -q "bf16" "$work/results/figures/ablation_push.csv"; then
   echo "figures: the bf16 runs among the ablations" >&2; exit 1
 fi
