@@ -20,6 +20,9 @@ inline double Median(std::vector<double> values) {
 struct BenchOptions {
   double seconds = 2.0;  // measuring time per row (each row repeats and reports the median)
   int repeats = 5;
+  // BenchUpdate's bf16 rows: "auto" where bfloat16 products are native (nn::Bf16ProductPath),
+  // "on" always (emulated ones take ~22x float32's time), "off" never
+  std::string bf16 = "auto";
 };
 
 // Env steps/s per task with its scripted expert acting, beside the raw limit (20 x mj_step on the
@@ -31,10 +34,12 @@ double RawStepsPerSecond(const std::string& task, double seconds);
 
 // Updates/s of DDPG+HER at batch 256 on one thread and the time split of one update
 // (sampling, critic, actor, targets, ...), beside its matmul limit; BenchCycle of every method in
-// float32 and bf16; batch-1 actor inference time.
+// float32 and bf16 (options.bf16); batch-1 actor inference time.
 // JSON: {"methods": {name: {"updates_per_s", "split_ms": {...}}}, "cycles": {name: BenchCycle},
 // "act_one_us": ...,
-// "blas_core": the OpenBLAS kernels the products ran on (nn::BlasCore)}
+// "blas_core": the OpenBLAS kernels the products ran on (nn::BlasCore),
+// "bf16_products": native or emulated, and why (nn::Bf16ProductPath),
+// "bf16_skipped": why the bf16 rows are absent (only when they are)}
 Json BenchUpdate(const BenchOptions& options);
 
 // One training cycle of `method` on FetchPush (the run's own config, 10 demos, rollouts

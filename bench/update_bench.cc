@@ -167,20 +167,27 @@ Json BenchUpdate(const BenchOptions& options) {
   RandomData data(1000);
   rl::Ddpg agent(kObs + kGoal, kObs + kGoal, kAction, rl::DdpgConfig{});
   Json methods = Json::object();
+  // the bf16 rows: where bfloat16 products are native, or when asked for (options.bf16)
+  const nn::Bf16Products& path = nn::Bf16ProductPath();
+  const bool with_bf16 = options.bf16 == "on" || (options.bf16 == "auto" && path.native);
   methods["her"] = BenchHer(options, data, agent);
-  // the same update with bfloat16 hidden-layer matmuls (ddpg.bf16_matmul)
-  rl::DdpgConfig bf16;
-  bf16.bf16_matmul = true;
-  rl::Ddpg bf16_agent(kObs + kGoal, kObs + kGoal, kAction, bf16);
-  methods["her bf16"] = BenchHer(options, data, bf16_agent);
-  // the same updates' matrix products alone, the ceiling of the two rows above
   methods["her matmul limit"] = BenchMatmulLimit(options, rl::DdpgConfig{});
-  methods["her bf16 matmul limit"] = BenchMatmulLimit(options, bf16);
-  // whole cycles of each method split into their phases, in float32 and with bf16=true
+  if (with_bf16) {
+    // the same update with bfloat16 hidden-layer matmuls (ddpg.bf16_matmul), and its products
+    // alone: the ceiling of each row
+    rl::DdpgConfig bf16;
+    bf16.bf16_matmul = true;
+    rl::Ddpg bf16_agent(kObs + kGoal, kObs + kGoal, kAction, bf16);
+    methods["her bf16"] = BenchHer(options, data, bf16_agent);
+    methods["her bf16 matmul limit"] = BenchMatmulLimit(options, bf16);
+  }
+  // whole cycles of each method split into their phases, in float32 (and with bf16=true)
   Json cycles = Json::object();
   for (const std::string method : {"her", "goalgail", "cf-goalgail"}) {
     cycles[method] = BenchCycle(options, method, {});
-    cycles[method + " bf16"] = BenchCycle(options, method, {"bf16=true"});
+    if (with_bf16) {
+      cycles[method + " bf16"] = BenchCycle(options, method, {"bf16=true", "allow_emulated_bf16=true"});
+    }
   }
   // batch-1 actor inference: the cached-weight ActOne and LibTorch's own forward
   std::vector<float> in(kObs + kGoal, 0.1f), out(kAction);
@@ -189,11 +196,18 @@ Json BenchUpdate(const BenchOptions& options) {
   const auto input = torch::full({1, kObs + kGoal}, 0.1f);
   torch::InferenceMode inference;
   const double act_torch_us = MedianCallUs([&] { agent.Act(input); }, options.repeats, 2000);
-  return Json{{"methods", methods},
-              {"cycles", cycles},
-              {"act_one_us", act_one_us},
-              {"act_torch_us", act_torch_us},
-              {"blas_core", nn::BlasCore()}};
+  Json result = {{"methods", methods},
+                 {"cycles", cycles},
+                 {"act_one_us", act_one_us},
+                 {"act_torch_us", act_torch_us},
+                 {"blas_core", nn::BlasCore()},
+                 {"bf16_products", path.text}};
+  if (!with_bf16) {
+    result["bf16_skipped"] = options.bf16 == "off" ? "--bf16 off"
+                                                   : "bfloat16 products are " + path.text +
+                                                         " (--bf16 on measures them anyway)";
+  }
+  return result;
 }
 
 }  // namespace cfgail::bench

@@ -21,7 +21,9 @@ function(cfgail_test name)
   target_compile_definitions(${name} PRIVATE CFGAIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              CFGAIL_PYTHON="${CFGAIL_PYTHON}")
   set_property(TARGET ${name} PROPERTY JOB_POOL_COMPILE heavy)
+  # a test that skips itself (GTEST_SKIP, e.g. bf16 where the CPU emulates it) shows as skipped
   gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${ARG_TIMEOUT}
+                       SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]"
                        DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -18,6 +18,8 @@ counts as finished too, so a fresh clone, which has no runs/, goes on where the 
 stop; unless its run.json names a "-dirty" commit (trained from an uncommitted tree): such a run
 is trained again. Configs may share a root (Fig. 7's 10-demo runs are Fig. 4's); one sweep runs in a root at
 a time.
+Every run trains with one OPENBLAS_CORETYPE (--blas-core: the environment's, else Haswell), so
+that the runs of a comparison, and a run resumed on another machine, compute alike.
 With --ranks R > 1 each run trains on R MPI ranks (`mpirun -np R cfgail train`, R x the episodes
 and batches per cycle, as baselines HER's workers) in <run dir>-ranks<R>: a machine of many cores
 runs fewer, faster runs (jobs x R processes in all).
@@ -204,6 +206,10 @@ def main():
     parser.add_argument("configs", nargs="+", metavar="config",
                         help="figure config JSON; several make one queue, in order")
     parser.add_argument("--jobs", type=int, default=2, help="training processes at once")
+    parser.add_argument("--blas-core", default=os.environ.get("OPENBLAS_CORETYPE", "Haswell"),
+                        help="OPENBLAS_CORETYPE of every run (default: the environment's, else "
+                             "Haswell, whose kernels every x86-64 CPU with AVX2 runs, so that a "
+                             "run resumed on another machine continues the same computation)")
     parser.add_argument("--cfgail", default="build/apps/cfgail/cfgail", help="the cfgail binary")
     parser.add_argument("--ranks", type=int, default=1,
                         help="MPI ranks per run (> 1: mpirun -np RANKS, run dirs end in -ranksRANKS)")
@@ -232,6 +238,9 @@ def main():
     if not args.dry_run and shutil.which(args.cfgail) is None:
         sys.exit(f"sweep: --cfgail {args.cfgail}: not an executable file (build it, or name the "
                  "cfgail binary)")
+    # one kernel set for every run of the sweep, passed to them through the environment
+    os.environ["OPENBLAS_CORETYPE"] = args.blas_core
+    say(f"sweep: OPENBLAS_CORETYPE={args.blas_core} for every run")
     # held (not read) until the sweep ends
     locks = [] if args.dry_run else \
         [lock_root(root) for root in dict.fromkeys(cfg["root"] for cfg in configs)]

@@ -30,6 +30,10 @@ std::string FormatMs(double ms) {
 
 void PrintUpdateTable(const Json& j) {
   std::printf("OpenBLAS core: %s\n", j.at("blas_core").get<std::string>().c_str());
+  std::printf("bf16 products: %s\n", j.at("bf16_products").get<std::string>().c_str());
+  if (j.contains("bf16_skipped")) {
+    std::printf("bf16 rows skipped: %s\n", j.at("bf16_skipped").get<std::string>().c_str());
+  }
   std::printf("%-22s %12s   %s\n", "method", "updates/s", "time split (ms per update)");
   for (const auto& [method, row] : j.at("methods").items()) {
     std::string split;
@@ -84,8 +88,8 @@ void AddBenchCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "bench",
       "Throughput beside its limits: env steps/s vs raw mj_step (env); DDPG+HER updates/s vs its\n"
-      "matrix products, and every method's training cycle (float32 and bf16=true) split into its\n"
-      "phases, each beside the time of its matrix products alone (update)");
+      "matrix products, and every method's training cycle (float32, and bf16=true per --bf16) split\n"
+      "into its phases, each beside the time of its matrix products alone (update)");
   auto what = std::make_shared<std::string>("all");
   auto json = std::make_shared<bool>(false);
   auto options = std::make_shared<bench::BenchOptions>();
@@ -96,6 +100,11 @@ void AddBenchCommand(CLI::App& app) {
                   "Measuring time per row and repeat (a method's cycle row: this many cycles)")
       ->capture_default_str();
   cmd->add_option("--repeats", options->repeats, "Repeats per row (the median is reported)")
+      ->capture_default_str();
+  cmd->add_option("--bf16", options->bf16,
+                  "update's bf16 rows: auto (where bfloat16 products are native, as the\n"
+                  "'bf16 products' line says), on (also emulated: ~22x float32's time), off")
+      ->check(CLI::IsMember({"auto", "on", "off"}))
       ->capture_default_str();
   cmd->add_flag("--json", *json, "Print one JSON object");
   cmd->callback([=] {

@@ -38,7 +38,8 @@ ADDED_KEYS = {"ranks": "1", "ddpg.bf16_matmul": "false", "discriminator.bf16_mat
               "scm.bf16_matmul": "false", "success_reward": "0.0", "d_reward_weight": "1.0",
               "target_clip": '"reward-range"', "cycle_order": '"d-then-policy"', "preset": '""',
               "discriminator.activation": '"relu"', "discriminator.reward_eps": "0.0",
-              "discriminator.policy_goals": '"relabelled"', "discriminator.action_noise": "0.0"}
+              "discriminator.policy_goals": '"relabelled"', "discriminator.action_noise": "0.0",
+              "allow_emulated_bf16": "false"}
 
 
 def flat_config(config, prefix=""):

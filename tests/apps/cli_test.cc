@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -109,6 +110,23 @@ TEST(CliTest, TrainWithAPreset) {
   EXPECT_EQ(from_file["expert_mix"], 96);
   EXPECT_EQ(from_file["ddpg"]["gamma"], 0.95);
   EXPECT_EQ(from_file["ddpg"]["actor_lr"], 1e-4);
+}
+
+TEST(CliTest, Bf16WhereItIsEmulatedIsRefusedUnlessAllowed) {
+  // CFGAIL_NO_NATIVE_BF16=1: cfgail as on a CPU without native bfloat16 products
+  const fs::path refused = Fresh("bf16_refused"), allowed = Fresh("bf16_allowed");
+  const std::string small =
+      " --env FetchReach --method her --epochs 1 --set cycles=1 --set updates_per_cycle=1"
+      " --set batch_size=8 --set test_episodes=1 --set bf16=true --quiet";
+  setenv("CFGAIL_NO_NATIVE_BF16", "1", 1);
+  ExpectFailure("train --run " + refused.string() + small,
+                "bf16=true: bfloat16 products here are emulated (CFGAIL_NO_NATIVE_BF16=1");
+  EXPECT_FALSE(fs::exists(refused));
+  const Result r = RunCli("train --run " + allowed.string() + small + " --set allow_emulated_bf16=true");
+  unsetenv("CFGAIL_NO_NATIVE_BF16");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // run.json says how its bfloat16 products ran
+  EXPECT_EQ(ReadJsonFile(allowed / "run.json")["bf16_products"].get<std::string>().rfind("emulated", 0), 0u);
 }
 
 TEST(CliTest, TrainResumeEval) {

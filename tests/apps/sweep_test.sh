@@ -84,6 +84,10 @@ json.dump(cfg, open("limited.json", "w"))'
   grep -q "^$cfgail train .* --run runs/tiny/FetchReach-cf-goalgail-2demos-s4-authors-expert --preset=goalgail-authors --set=.* --set=scm.cf_source=\"expert\"$" limited.txt &&
   ! grep -q "goalgail-2demos-s4-authors-expert" <(grep -- "--method goalgail " limited.txt) ||
   { echo "a variant limited to some methods:"; cat limited.txt; exit 1; }
+# every run gets one OPENBLAS_CORETYPE: Haswell unless the environment or --blas-core names one
+grep -q "^sweep: OPENBLAS_CORETYPE=Haswell for every run$" <(env -u OPENBLAS_CORETYPE "$python" "$src/experiments/sweep.py" limited.json --cfgail "$cfgail" --dry-run) &&
+  grep -q "^sweep: OPENBLAS_CORETYPE=Zen for every run$" <("$python" "$src/experiments/sweep.py" limited.json --cfgail "$cfgail" --dry-run --blas-core Zen) ||
+  { echo "the sweep's OPENBLAS_CORETYPE"; exit 1; }
 # a cfgail binary that is not there is a clear error, before anything starts
 if "$python" "$src/experiments/sweep.py" "$src/experiments/tiny_sweep.json" --cfgail ./no-cfgail \
     > missing.txt 2>&1 || ! grep -q "^sweep: --cfgail ./no-cfgail: not an executable file" missing.txt; then

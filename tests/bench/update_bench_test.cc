@@ -6,6 +6,7 @@
 
 #include "bench/bench.h"
 #include "bench/cycle_products.h"
+#include "cfgail/nn/blas.h"
 
 namespace cfgail::bench {
 namespace {
@@ -21,9 +22,16 @@ TEST(UpdateBenchTest, RatesSplitsAndCyclePhases) {
   for (const char* phase : {"sampling", "batch_tensors", "actor", "critic", "targets"}) {
     EXPECT_GT(her.at("split_ms").at(phase).get<double>(), 0.0) << phase;
   }
-  for (const char* row : {"her bf16", "her matmul limit", "her bf16 matmul limit"}) {
+  // the bf16 rows where bfloat16 products are native (--bf16 auto), else a reason in their place
+  const bool bf16 = nn::Bf16ProductPath().native;
+  EXPECT_EQ(result.at("bf16_products"), nn::Bf16ProductPath().text);
+  EXPECT_EQ(result.contains("bf16_skipped"), !bf16);
+  std::vector<std::string> rows = {"her matmul limit"};
+  if (bf16) rows.insert(rows.end(), {"her bf16", "her bf16 matmul limit"});
+  for (const std::string& row : rows) {
     EXPECT_GT(result.at("methods").at(row).at("updates_per_s").get<double>(), 0.0) << row;
   }
+  EXPECT_EQ(result.at("methods").contains("her bf16"), bf16);
   // 5 forwards, 3 input-gradient and 2 weight-gradient passes of the 3 x 256 networks, batch 256:
   // 256 x 1,378,816 multiply-adds
   const double gflop = result.at("methods").at("her matmul limit").at("gflop_per_update");
@@ -37,7 +45,9 @@ TEST(UpdateBenchTest, RatesSplitsAndCyclePhases) {
       {"cf-goalgail", {"rollouts", "ddpg/actor", "policy/actor_inputs", "policy/reward",
                        "d/backward", "scm/update", "cf/motivators", "cf/actions"}}};
   for (const auto& [method, phases] : expected) {
+    EXPECT_EQ(result.at("cycles").contains(method + " bf16"), bf16) << method;
     for (const std::string variant : {method, method + " bf16"}) {
+      if (!result.at("cycles").contains(variant)) continue;
       const Json& cycle = result.at("cycles").at(variant);
       EXPECT_GT(cycle.at("cycle_ms").get<double>(), 0.0) << variant;
       EXPECT_GT(cycle.at("limit_ratio").get<double>(), 0.0) << variant;
@@ -53,6 +63,18 @@ TEST(UpdateBenchTest, RatesSplitsAndCyclePhases) {
   EXPECT_GT(result.at("act_one_us").get<double>(), 0.0);
   EXPECT_GT(result.at("act_torch_us").get<double>(), 0.0);
   EXPECT_FALSE(result.at("blas_core").get<std::string>().empty());
+}
+
+TEST(UpdateBenchTest, Bf16OffLeavesOutTheBf16Rows) {
+  BenchOptions options;
+  options.seconds = 0.05;
+  options.repeats = 1;
+  options.bf16 = "off";
+  const Json result = BenchUpdate(options);
+  EXPECT_EQ(result.at("bf16_skipped"), "--bf16 off");
+  EXPECT_FALSE(result.at("methods").contains("her bf16"));
+  EXPECT_FALSE(result.at("cycles").contains("cf-goalgail bf16"));
+  EXPECT_TRUE(result.at("cycles").contains("cf-goalgail"));
 }
 
 // The counts behind the limits, by hand for the default FetchPush configs.

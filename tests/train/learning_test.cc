@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "cfgail/nn/blas.h"
 #include "cfgail/train/presets.h"
 #include "cfgail/train/trainer.h"
 
@@ -44,7 +45,9 @@ double TrainReach(const std::string& method, int epochs, int cycles, bool bf16 =
 // budgets: epochs of 10 cycles (1,000 env steps each); the imitation methods get no env reward
 TEST(LearningTest, HerLearnsFetchReach) { EXPECT_GE(TrainReach("her", 3, 10), 0.9); }
 // bfloat16 hidden matmuls: with seed 1, 3 epochs gave 0.90 (float32: 1.00), 4 epochs 1.00
+// (where bfloat16 products are native only: emulated, this test takes 20x its time)
 TEST(LearningTest, HerWithBf16MatmulsLearnsFetchReach) {
+  if (!nn::Bf16ProductPath().native) GTEST_SKIP() << "bf16 products: " << nn::Bf16ProductPath().text;
   EXPECT_GE(TrainReach("her", 4, 10, true), 0.9);
 }
 TEST(LearningTest, GoalGailLearnsFetchReachFromTenDemos) {

@@ -88,6 +88,9 @@ struct TrainConfig {
   CycleOrder cycle_order = CycleOrder::kDiscriminatorFirst;
   // the named preset (presets.h) whose keys this config was started with; "" for none
   std::string preset;
+  // bf16=true also where bfloat16 products are emulated (nn::Bf16ProductPath: ~22x slower
+  // than float32); false: such a start is an Error
+  bool allow_emulated_bf16 = false;
 
   // the paper's method (cf-goalgail); its counterfactual keys are the SCM's (scm.cf_*)
   PolicyInput policy_input = PolicyInput::kStateGoalMotivator;
@@ -117,6 +120,7 @@ struct TrainConfig {
     visit("expert_mix", c.expert_mix);
     visit("stop_bootstrap_on_success", c.stop_bootstrap_on_success);
     visit("cycle_order", c.cycle_order), visit("preset", c.preset);
+    visit("allow_emulated_bf16", c.allow_emulated_bf16);
     visit("policy_input", c.policy_input), visit("reward_samples", c.reward_samples);
     visit("trajectory_epochs", c.trajectory_epochs), visit("normaliser", c.normaliser);
     visit("ddpg", c.ddpg), visit("discriminator", c.discriminator), visit("scm", c.scm);

@@ -212,6 +212,22 @@ struct Trainer::Impl : RunState {
   }
 };
 
+namespace {
+
+// A run with bfloat16 products (bf16=true) starts only where they are native, or with
+// allow_emulated_bf16: emulated they make a run slower than float32, not faster.
+void CheckBf16Products(const TrainConfig& c) {
+  const bool bf16 = c.ddpg.bf16_matmul || c.discriminator.bf16_matmul || c.scm.bf16_matmul;
+  const nn::Bf16Products& path = nn::Bf16ProductPath();
+  if (!bf16 || path.native || c.allow_emulated_bf16) return;
+  throw Error("bf16=true: bfloat16 products here are " + path.text +
+              ", and emulated they make a training cycle about 22x slower than float32 "
+              "(cfgail bench update --bf16 on measures it); train in float32, or set "
+              "allow_emulated_bf16=true to run emulated anyway");
+}
+
+}  // namespace
+
 Trainer::Trainer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Trainer::~Trainer() = default;
 
@@ -219,6 +235,7 @@ std::unique_ptr<Trainer> Trainer::Create(const TrainConfig& config_in, const fs:
                                          const std::string& command, Collective* world) {
   TrainConfig config = config_in;
   config.ranks = SizeOf(world);
+  CheckBf16Products(config);
   if (RankOf(world) > 0) {
     // another rank: its own state and its part of the first checkpoint; rank 0 does the rest
     auto impl = std::make_unique<Impl>(config, run_dir, nullptr, world);
@@ -280,7 +297,8 @@ std::unique_ptr<Trainer> Trainer::Create(const TrainConfig& config_in, const fs:
     impl->WriteProgress();  // the header alone: no epoch yet
     WriteJsonFile(run_dir / "run.json", Json{{"commit", BuildCommit()},
                                              {"command", command},
-                                             {"blas_core", nn::BlasCore()}});
+                                             {"blas_core", nn::BlasCore()},
+                                             {"bf16_products", nn::Bf16ProductPath().text}});
     WriteJsonFile(run_dir / "config.json", impl->config.ToJson());
     fs::remove(marker);
   } catch (...) {
@@ -348,7 +366,8 @@ std::string Trainer::RecordResume(const std::string& command) {
   run["resumes"].push_back(Json{{"commit", BuildCommit()},
                                 {"command", command},
                                 {"from_epoch", impl_->epoch},
-                                {"blas_core", now}});
+                                {"blas_core", now},
+                                {"bf16_products", nn::Bf16ProductPath().text}});
   WriteJsonFile(path, run);
   if (before.empty() || before == now) return "";
   return path.string() + ": the run trained on OpenBLAS core " + before + ", this process uses " +
