@@ -2,12 +2,14 @@
 // model. Entry point: subcommands, and one error path: one line on stderr, exit code 1 for bad
 // input (arguments, files, the OS refusing a path), 2 for an internal fault.
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <new>
 #include <string>
 
 #include "cfgail/core/error.h"
+#include "cfgail/nn/blas.h"
 #include "commands.h"
 
 namespace {
@@ -66,6 +68,16 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "cfgail: error: out of memory (a size in the config too large?)\n");
     return 1;
   } catch (const std::exception& e) {
+    // oneDNN refusing bfloat16 products (e.g. under DNNL_MAX_CPU_ISA=AVX2) says only this
+    if (std::string(e.what()).find("could not create a primitive descriptor") != std::string::npos) {
+      std::fprintf(stderr,
+                   "cfgail: error: LibTorch's oneDNN could not compute a product here (bf16 "
+                   "products: %s; DNNL_MAX_CPU_ISA=%s): with bf16=true, train in float32, or set "
+                   "CFGAIL_NO_NATIVE_BF16=1 to take the emulated path\n",
+                   cfgail::nn::Bf16ProductPath().text.c_str(),
+                   std::getenv("DNNL_MAX_CPU_ISA") ? std::getenv("DNNL_MAX_CPU_ISA") : "unset");
+      return 1;
+    }
     std::fprintf(stderr, "cfgail: internal error: %s\n", e.what());
     return 2;
   }

@@ -12,7 +12,17 @@ std::string BlasCore() {
   // looked up, not linked, so that builds on other BLASes still link
   using CoreName = char* (*)();
   auto core = reinterpret_cast<CoreName>(dlsym(RTLD_DEFAULT, "openblas_get_corename"));
-  return core != nullptr ? std::string(core()) : "unknown";
+  if (core == nullptr) return "unknown";
+  const std::string name = core();
+  // an AVX-512 kernel set named by OPENBLAS_CORETYPE on a CPU that cannot execute AVX-512: the
+  // name alone would claim kernels that cannot be what runs
+  for (const char* avx512 : {"SkylakeX", "Cooperlake", "SapphireRapids"}) {
+    if (name == avx512 && !__builtin_cpu_supports("avx512f")) {
+      return name + " (as OPENBLAS_CORETYPE names it; this CPU cannot execute AVX-512, so its "
+                    "products do not run these kernels: pick a core it has, e.g. Haswell)";
+    }
+  }
+  return name;
 }
 
 namespace {

@@ -7,8 +7,10 @@
 namespace cfgail::nn {
 
 // The kernel set OpenBLAS chose for this CPU (its openblas_get_corename: "Haswell", "SkylakeX",
-// ...; the OPENBLAS_CORETYPE environment variable overrides the choice), or "unknown" when LibTorch
-// runs on another BLAS. Float results depend on it: one seed gives one run only on one core.
+// ...; the OPENBLAS_CORETYPE environment variable overrides the choice; an AVX-512 set it names
+// on a CPU without AVX-512 comes with a note that those kernels are not what runs), or "unknown"
+// when LibTorch runs on another BLAS. Float results depend on it: one seed gives one run only on
+// one core.
 std::string BlasCore();
 
 // The one answer to "does this process compute bfloat16 products natively?", from the path they

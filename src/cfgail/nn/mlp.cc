@@ -108,16 +108,7 @@ torch::Tensor ForwardLayers(torch::nn::Sequential& net, const torch::Tensor& x, 
       Bf16ProductPath();  // decided before the first bfloat16 product (CFGAIL_NO_NATIVE_BF16)
       autocast.emplace();
     }
-    try {
-      for (size_t i = 0; i < last_linear; ++i) h = layer(i, h);
-    } catch (const c10::Error& e) {
-      // oneDNN refusing bfloat16 (e.g. under DNNL_MAX_CPU_ISA=AVX2) says only "could not create
-      // a primitive descriptor iterator"
-      if (!bf16) throw;
-      throw Error(std::string("bfloat16 products failed in LibTorch (bf16 products: ") +
-                  Bf16ProductPath().text + "): " + e.what_without_backtrace() +
-                  "; train in float32, or set CFGAIL_NO_NATIVE_BF16=1 to take the emulated path");
-    }
+    for (size_t i = 0; i < last_linear; ++i) h = layer(i, h);
   }
   if (bf16) h = h.to(torch::kFloat);
   for (size_t i = last_linear; i < net->size(); ++i) h = layer(i, h);
