@@ -13,7 +13,7 @@ from plot_curves import error_bars, save_figure  # noqa: E402
 def figure_7(task, by_demos, out):
     """Success at the end of training (mean, sample std over seeds) against the number of demos
     (final_success: evaluated when every run is), and where 10-demo runs were trained on towards
-    convergence, their success as a point of its own."""
+    convergence, their success as a point of its own with its number of runs."""
     counts = sorted(c for c in by_demos if c > 0)
     if len(counts) < 2:
         return False
@@ -34,12 +34,14 @@ def figure_7(task, by_demos, out):
         line = ax.errorbar(xs, ms, yerr=error_bars(ss), marker="o", capsize=3, label=label)
         colour[label.method] = line[0].get_color()
         rows += [(label, int(c), round(m, 6), round(s, 6), int(n)) for c, m, s, n in points]
-    # the converged 10-demo point: a star in its method's colour
+    # the converged 10-demo point: a star in its method's colour, its number of runs in the
+    # legend (the lines' points are means over the seeds of each count)
     for label, group in longer:
         m, s = mean_std([final[r] for r in group])
         ax.errorbar([10], [m], yerr=error_bars([s]), marker="*", markersize=12, capsize=3,
                     linestyle="none", color=colour.get(label.method),
-                    label=f"{label.method}, 10 demos, {label.diffs['epochs']} epochs (convergence runs)")
+                    label=f"{label.method}, 10 demos, {label.diffs['epochs']} epochs "
+                          f"(convergence runs, n = {len(group)})")
         rows.append((label, 10, round(m, 6), round(s, 6), len(group)))
     ax.set_xscale("log")
     ax.set_xticks(counts, [str(c) for c in counts])

@@ -1,20 +1,13 @@
 """bf16 against float32: per method, the runs with every network's hidden-layer products in
 bfloat16 (`--set bf16=true`) beside the method's float32 runs of the same seeds (same evaluation
-goals; the table says how many pairs trained on different demos), paired by seed: final success,
-learning speed and wall time, and their learning curves."""
+goals; the table says how many pairs trained on different demos), paired by seed: final success
+and learning speed, and their learning curves. Not their wall times: the runs trained on
+different machines and beside different loads (experiments/bf16_timing.sh and `cfgail bench
+update` time the two under the same load)."""
 from figlib.claims import auc_measure, claim_row, final_measure
 from figlib.curves import success_figure
 from figlib.runs import BF16, IMITATION, group_of
 from figlib.stats import ALPHA, POWER
-from plot_curves import read_progress
-
-
-def wall_measure(a, b):
-    """Each run's wall time in minutes at the last epoch all runs of a and b have."""
-    tables = {r: read_progress(r) for r in a + b}
-    epochs = min(len(t) for t in tables.values())
-    wall = {r: t[epochs - 1]["wall_s"] / 60 for r, t in tables.items()}
-    return [wall[r] for r in a], [wall[r] for r in b], f"wall minutes at epoch {epochs}"
 
 
 def bf16_lines(task, by_demos):
@@ -28,9 +21,7 @@ def bf16_lines(task, by_demos):
             first, second = (f"{label.method} bf16", runs), (f"{label.method} float32", base)
             for claim, sign, measure in [
                     ("bf16 learns as float32 does: final success", 0, final_measure),
-                    ("bf16 learns as float32 does: learning speed", 0, auc_measure),
-                    ("bf16 trains faster (wall time; the cores' load differs between runs)", -1,
-                     wall_measure)]:
+                    ("bf16 learns as float32 does: learning speed", 0, auc_measure)]:
                 rows.append(claim_row(f"{count} demos: {claim}", sign, measure(runs, base),
                                       (first, second)))
     if not rows:

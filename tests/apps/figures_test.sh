@@ -201,7 +201,8 @@ grep -q "| goalgail on goalgail-authors ahead of goalgail on cfgail's base | eva
 # interval is +- 12.706 x 0.05 = 0.635
 grep -q "^### FetchPush: bf16 against float32" "$summary"
 grep -q "| 10 demos: bf16 learns as float32 does: final success | evaluated success (100 episodes) | goalgail bf16: 0.450 +- 0.000 (2) | goalgail float32: 0.450 +- 0.071 (2) | +0.000 \[-0.635, +0.635\] (paired, 2 seeds) | 1.000 | .* | no difference shown" "$summary"
-grep -q "| 10 demos: bf16 trains faster .* | wall minutes at epoch 2 | goalgail bf16: 2.000 +- 0.000 (2) |" "$summary"
+# (not their wall times: the runs' machines and loads differ)
+if grep -q "bf16 trains faster" "$summary"; then echo "figures: a wall-time row for bf16" >&2; exit 1; fi
 # the claims, paired by seed: cf-goalgail's evaluations 0.7 and 0.8 against goalgail's 0.4 and
 # 0.5 differ by 0.3 in both seeds (a pairing across seeds would not), so p 0 and the interval
 # one point; D on expert samples at the last epoch 0.6 against 0.85
