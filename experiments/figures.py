@@ -35,7 +35,8 @@ into FIGURES_DIR (default RESULTS_DIR/figures), each PNG with a CSV of what it p
 and SUMMARY.md (default RESULTS_DIR/SUMMARY.md) with one table per task and demo count, one of the
 paper's claims (Fig. 4-7 and the expert as counterfactual source: both sides' numbers, Welch's and
 the paired test by seed, the confidence interval of the difference, the smallest detectable
-difference, a verdict), one of the runs trained on towards convergence (whether each curve still
+difference, a verdict; then how many success tests all these tables hold and which survive
+Holm's correction), one of the runs trained on towards convergence (whether each curve still
 rises over its last 30 epochs, and whether their first epochs repeat the usual runs of their
 seeds), one of bf16 against float32 where runs with `--set bf16=true` ran, one of D at the end of
 the evaluation episodes, successful and failed by how far from the goal they end, where the runs
@@ -95,9 +96,11 @@ def main():
                "last epoch's test episodes; evaluated success: `cfgail eval` of the last "
                "checkpoint; p: Welch's t-test against the table's first group; steps to 0.5 / "
                "0.9: where the mean curve first reaches them.", ""]
-    made = []
+    made, claim_tables = [], []
     for task, by_demos in sorted(group_runs(runs).items()):
-        summary += summary_tables(task, by_demos) + claims.claim_lines(task, by_demos) + \
+        task_claims = claims.claim_lines(task, by_demos)
+        claim_tables += task_claims
+        summary += summary_tables(task, by_demos) + task_claims + \
             convergence.convergence_lines(task, by_demos) + \
             precision.bf16_lines(task, by_demos) + episodes.end_reward_lines(task, by_demos) + \
             probe.goal_probe_lines(task, by_demos)
@@ -106,6 +109,7 @@ def main():
             name = f"{stem}_{slug}.png"
             if draw(task, by_demos, os.path.join(out_dir, name)):
                 made.append(name)
+    summary += claims.multiplicity_lines(claim_tables)
     summary += refits.refit_lines(refits.find_refits(args.results))
     where = os.path.dirname(os.path.abspath(summary_path))
     summary += ["## Figures", ""] + [

@@ -93,18 +93,29 @@ def other_demos(runs_a, runs_b):
     return sum(demos_source(a[s]) != demos_source(b[s]) for s in set(a) & set(b))
 
 
+class ClaimRow(str):
+    """A table row's text, keeping its claim, its measure and the test its verdict reads (None
+    when there is none), for the multiplicity count over all tables."""
+
+    def __new__(cls, text, claim, measure, test):
+        row = super().__new__(cls, text)
+        row.claim, row.measure, row.test = claim, measure, test
+        return row
+
+
 def row_text(claim, measure, first, second, tests, sign):
-    """A table row: first and second are (name, values); tests is (the test the verdict reads,
-    what it is, the paired test or None, Welch's or None)."""
+    """A table row (ClaimRow): first and second are (name, values); tests is (the test the
+    verdict reads, what it is, the paired test or None, Welch's or None)."""
     test, kind, paired_test, welch_test = tests
     interval = "-" if test is None else \
         f"{test.diff:+.3f} [{test.low:+.3f}, {test.high:+.3f}] ({kind})"
     sides = [f"{name}: {mean_std_text(values, 3)} ({len(values)})"
              for name, values in (first, second)]
-    return (f"| {claim} | {measure} | {sides[0]} | {sides[1]} | {interval} | "
-            f"{'-' if paired_test is None else '%.3f' % paired_test.p} | "
-            f"{'-' if welch_test is None else '%.3f' % welch_test.p} | "
-            f"{'-' if test is None else '%.3f' % test.detectable} | {verdict(test, sign)} |")
+    return ClaimRow(f"| {claim} | {measure} | {sides[0]} | {sides[1]} | {interval} | "
+                    f"{'-' if paired_test is None else '%.3f' % paired_test.p} | "
+                    f"{'-' if welch_test is None else '%.3f' % welch_test.p} | "
+                    f"{'-' if test is None else '%.3f' % test.detectable} | "
+                    f"{verdict(test, sign)} |", claim, measure, test)
 
 
 def claim_row(claim, sign, values, groups):
@@ -261,3 +272,26 @@ def decline_claim(base, low, high):
                     f"{measure}, cf-goalgail minus goalgail per seed",
                     (f"{low} demos", gaps[0]), (f"{high} demos", gaps[1]),
                     (test, "Welch", None, test), 1)
+
+
+def multiplicity_lines(lines):
+    """Markdown lines: how many tests of success (final success and learning speed) the claims
+    tables in `lines` hold, and which of them survive Holm's correction at ALPHA (the smallest p
+    against ALPHA / m, the next against ALPHA / (m - 1), ..., stopping at the first that fails);
+    empty when they hold none."""
+    tests = [r for r in lines if isinstance(r, ClaimRow) and r.test is not None
+             and "success" in r.measure]
+    if not tests:
+        return []
+    ranked = sorted(tests, key=lambda r: r.test.p)
+    survivors = []
+    for i, row in enumerate(ranked):
+        if row.test.p > ALPHA / (len(ranked) - i):
+            break
+        survivors.append(row)
+    named = "; ".join(f"{r.claim} (p {r.test.p:.3g})" for r in survivors) or "none"
+    return ["## Multiplicity", "",
+            f"The claims tables above hold {len(tests)} tests of success (final success and "
+            f"learning speed, each by the test its verdict reads). At level {ALPHA:g} with Holm's "
+            f"correction over all {len(tests)}, these survive: {named}. The smallest p is "
+            f"{ranked[0].test.p:.3g} ({ranked[0].claim}).", ""]

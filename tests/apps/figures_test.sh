@@ -201,6 +201,11 @@ grep -q "| goalgail on goalgail-authors ahead of goalgail on cfgail's base | eva
 # interval is +- 12.706 x 0.05 = 0.635
 grep -q "^### FetchPush: bf16 against float32" "$summary"
 grep -q "| 10 demos: bf16 learns as float32 does: final success | evaluated success (100 episodes) | goalgail bf16: 0.450 +- 0.000 (2) | goalgail float32: 0.450 +- 0.071 (2) | +0.000 \[-0.635, +0.635\] (paired, 2 seeds) | 1.000 | .* | no difference shown" "$summary"
+# the multiplicity line: every success test of the claims tables counted, Holm's survivors named
+# (the 10-demo final success, paired p 0, survives; the bf16 table is not a claims table)
+grep -q "^The claims tables above hold 11 tests of success" "$summary" &&
+  grep -q "these survive: .*; Fig. 4: cf-goalgail reaches a higher final success (p [0-9.e-]*);" "$summary" ||
+  { echo "figures: the multiplicity line" >&2; grep -A3 "## Multiplicity" "$summary" >&2; exit 1; }
 # (not their wall times: the runs' machines and loads differ)
 if grep -q "bf16 trains faster" "$summary"; then echo "figures: a wall-time row for bf16" >&2; exit 1; fi
 # the claims, paired by seed: cf-goalgail's evaluations 0.7 and 0.8 against goalgail's 0.4 and
