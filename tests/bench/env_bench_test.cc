@@ -9,7 +9,10 @@ namespace cfgail::bench {
 namespace {
 
 TEST(EnvBenchTest, ReportsEveryTaskBesideItsLimit) {
-  // a short run: the rates are positive and the env cannot beat its own raw simulation by much
+  // a short run: the rates and their ratio are positive, and the env cannot beat its own raw
+  // simulation by far (an env step is the limit's 20 mj_step calls and more, so only fewer
+  // substeps could make it 3x faster; the two are timed apart, and beside two trainings the
+  // load's swings between them gave a ratio of 1.26, so no tighter bound is a test of the code)
   BenchOptions options;
   options.seconds = 0.5;
   options.repeats = 3;
@@ -22,7 +25,8 @@ TEST(EnvBenchTest, ReportsEveryTaskBesideItsLimit) {
                 env_rate, limit, ratio);
     EXPECT_GT(env_rate, 0.0) << name;
     EXPECT_GT(limit, 0.0) << name;
-    EXPECT_LT(ratio, 1.2) << name;
+    EXPECT_GT(ratio, 0.0) << name;
+    EXPECT_LT(ratio, 3.0) << name;
   }
 }
 
