@@ -16,8 +16,9 @@ std::string BlasCore();
 // The one answer to "does this process compute bfloat16 products natively?", from the path they
 // take: LibTorch sends them to oneDNN, which computes them natively on a CPU with AVX-512 BF16
 // or AMX-BF16; anywhere else (another CPU, oneDNN off or absent) LibTorch emulates them: a
-// training cycle took 21.5-22.8x float32's time (cfgail bench update --bf16 on, each method). `text` says which and why: "native (AVX-512 BF16, oneDNN)" or
-// "emulated (this CPU has neither AVX-512 BF16 nor AMX-BF16)".
+// training cycle took 21.5-22.8x float32's time (cfgail bench update --bf16 on, each method).
+// `text` says which and why: "native (AVX-512 BF16, oneDNN)" or "emulated (this CPU has neither
+// AVX-512 BF16 nor AMX-BF16)".
 // CFGAIL_NO_NATIVE_BF16=1 in the environment makes the process behave as on a CPU without them:
 // oneDNN is switched off (LibTorch's own switch), so bfloat16 products take the emulated path,
 // and the answer is "emulated". Decided once per process, before its first bfloat16 product.

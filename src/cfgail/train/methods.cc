@@ -259,6 +259,7 @@ GoalGail::GoalGail(const TrainConfig& config, AgentDims dims, rl::RewardFn env_r
       disc_(std::make_unique<gail::Discriminator>(dims.obs + dims.goal + dims.action,
                                                   config.discriminator, world)) {}
 
+// the reward of eq. 9 (the paper: r = D; GoalGAIL: a transform T of D):
 // r = success_reward * success + d_reward_weight * T(D(s, g, a)), success where the relabelled
 // goal is reached (r_env = 0): [B, 1]
 torch::Tensor GoalGail::Reward(const Rows& rows) {
