@@ -1,6 +1,6 @@
 // python: the Env class (Gymnasium GoalEnv semantics: reset -> (obs, info), step -> (obs, reward,
 // terminated, truncated, info), a vectorised compute_reward), env_names and split_seed. The GIL is
-// released while MuJoCo steps.
+// released while MuJoCo steps, and the env's lock held: threads sharing one env take turns.
 #include <pybind11/stl.h>
 
 #include <cstring>
@@ -25,11 +25,7 @@ py::tuple Reset(PyEnv& e, const py::object& seed, const py::object& /*options*/)
     e.next_seed = value.cast<uint64_t>();
   }
   const uint64_t use = e.next_seed++;
-  env::GoalObservation obs;
-  {
-    py::gil_scoped_release free;
-    obs = e.env->Reset(use);
-  }
+  env::GoalObservation obs = Exclusively(e.lock, [&] { return e.env->Reset(use); });
   return py::make_tuple(ObsToDict(std::move(obs)), py::dict());
 }
 
@@ -38,11 +34,7 @@ py::tuple Step(PyEnv& e, const py::handle& action) {
   const Doubles a = CheckedArray(action, "action", {dim});
   std::vector<double> values(static_cast<size_t>(dim));
   std::memcpy(values.data(), a.data(), sizeof(double) * dim);
-  env::StepResult r;
-  {
-    py::gil_scoped_release free;
-    r = e.env->Step(values);
-  }
+  env::StepResult r = Exclusively(e.lock, [&] { return e.env->Step(values); });
   py::dict info;
   info["is_success"] = r.is_success ? 1.0 : 0.0;
   return py::make_tuple(ObsToDict(std::move(r.obs)), r.reward, r.terminated, r.truncated, info);
@@ -75,7 +67,7 @@ py::object ComputeReward(const PyEnv& e, const py::handle& achieved, const py::h
 void BindEnv(py::module_& m) {
   py::class_<PyEnv>(m, "Env", "A Fetch task with the Gymnasium GoalEnv API (see cfgail.make)")
       .def(py::init([](const std::string& name) {
-             return PyEnv{env::MakeEnv(name), 0};
+             return PyEnv{env::MakeEnv(name)};
            }),
            py::arg("name"))
       .def(

@@ -1,5 +1,6 @@
 // python: load_policy(run_dir), a trained run's checkpointed deterministic policy (what `cfgail
-// eval` runs), with act(obs) -> action [4], the GIL released during inference. The run is opened
+// eval` runs), with act(obs) -> action [4], the GIL released during inference and the policy's
+// lock held (its action cache is not safe to share between threads). The run is opened
 // as `cfgail eval` opens it (train::Trainer::Open): its lock is held while the policy lives.
 #include <pybind11/stl.h>
 
@@ -14,6 +15,7 @@ namespace {
 struct PyPolicy {
   std::unique_ptr<train::Trainer> run;
   int obs_dim = 0, goal_dim = 0;
+  ObjectLock lock = std::make_shared<std::mutex>();
 };
 
 PyPolicy Load(const std::string& run_dir) {
@@ -35,11 +37,11 @@ void BindPolicy(py::module_& m) {
       .def(
           "act",
           [](PyPolicy& p, const py::handle& obs) {
-            return Act(p.run->Policy(), obs, p.obs_dim, p.goal_dim);
+            return Act(p.run->Policy(), p.lock, obs, p.obs_dim, p.goal_dim);
           },
           py::arg("obs"), "The policy's action for an obs dict (no exploration)")
       .def(
-          "reset", [](PyPolicy& p) { p.run->Policy().Reset(); },
+          "reset", [](PyPolicy& p) { Exclusively(p.lock, [&] { p.run->Policy().Reset(); }); },
           "Call at the start of each episode")
       .def_property_readonly("env", [](const PyPolicy& p) { return p.run->Config().env; })
       .def_property_readonly(

@@ -42,6 +42,12 @@ class ModuleTest(unittest.TestCase):
             cls.demos[task] = json.loads(run_cli("demos", "--env", task, "--episodes", "3",
                                                  "--seed", "5", "--out", out, "--json"))
             cls.demos[task]["dir"] = out
+        # a tiny trained run, for the policy tests
+        cls.run_dir = os.path.join(cls.tmp, "run")
+        run_cli("train", "--env", "FetchReach", "--method", "goalgail", "--epochs", "1", "--seed", "3",
+                "--quiet", "--run", cls.run_dir, "--set", "cycles=2", "--set", "updates_per_cycle=2",
+                "--set", "batch_size=16", "--set", "test_episodes=2", "--set", "num_demos=2",
+                "--set", "reward_samples=8")
 
     @classmethod
     def tearDownClass(cls):
@@ -143,11 +149,7 @@ class ModuleTest(unittest.TestCase):
         self.assertFalse(os.path.exists(os.path.join(self.tmp, "broken")))
 
     def test_policy_acts_as_cfgail_eval(self):
-        run = os.path.join(self.tmp, "run")
-        run_cli("train", "--env", "FetchReach", "--method", "goalgail", "--epochs", "1", "--seed", "3",
-                "--quiet", "--run", run, "--set", "cycles=2", "--set", "updates_per_cycle=2",
-                "--set", "batch_size=16", "--set", "test_episodes=2", "--set", "num_demos=2",
-                "--set", "reward_samples=8")
+        run = self.run_dir
         result = json.loads(run_cli("eval", run, "--episodes", "3", "--rewards", "--json"))
         with open(os.path.join(run, "eval_rewards.csv")) as f:
             rows = list(csv.DictReader(f))
@@ -220,6 +222,51 @@ class ModuleTest(unittest.TestCase):
             t.join()
         for obs in together:
             np.testing.assert_array_equal(obs, alone[0])
+
+    def test_threads_sharing_an_env_take_turns(self):
+        # four threads stepping and resetting one env (in a child, so that a crash fails this test
+        # alone): each call takes its turn on the env, none crashes MuJoCo
+        script = """
+import threading, numpy as np, cfgail
+env = cfgail.make("FetchPush")
+bad = []
+def work(i):
+    rng = np.random.default_rng(i)
+    for k in range(2000):
+        if k % 50 == 0:
+            env.reset(seed=i)
+        obs, reward, *_ = env.step(rng.uniform(-1, 1, 4))
+        if not (np.isfinite(obs["observation"]).all() and reward in (0.0, -1.0)):
+            bad.append(k)
+threads = [threading.Thread(target=work, args=(i,)) for i in range(4)]
+for t in threads: t.start()
+for t in threads: t.join()
+print(len(bad))
+"""
+        r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, f"four threads on one env: exit {r.returncode}\n{r.stderr}")
+        self.assertEqual(r.stdout.strip(), "0")
+
+    def test_threads_sharing_a_policy_act_as_one_thread(self):
+        # four threads acting on one policy, each on its own observations, get exactly the
+        # actions one thread gets (the policy's action cache is used by one thread at a time)
+        policy = cfgail.load_policy(self.run_dir)
+        env = cfgail.make("FetchReach")
+        rng = np.random.default_rng(0)
+        base, _ = env.reset(seed=0)
+        inputs = [[{k: v + rng.normal(0, 0.1, v.shape) for k, v in base.items()} for _ in range(500)]
+                  for _ in range(4)]
+        alone = [[policy.act(obs) for obs in mine] for mine in inputs]
+        together = [None] * 4
+        def work(i):
+            together[i] = [policy.act(obs) for obs in inputs[i] for _ in range(4)][::4]
+        threads = [threading.Thread(target=work, args=(i,)) for i in range(4)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+        for i in range(4):
+            np.testing.assert_array_equal(np.array(together[i]), np.array(alone[i]), f"thread {i}")
 
 
 if __name__ == "__main__":
