@@ -15,6 +15,7 @@ FIXTURES. Row keys:
   setup   fixture names, laid out in order (see FIXTURES)
   exit    expected exit code, 1 unless given
   tmpfs   True: the row's folder is a 64 KiB tmpfs (root only; skipped with a message otherwise)
+  timeout seconds the command may take, 300 unless given (a row that would hang gives less)
 """
 import hashlib
 import json
@@ -22,9 +23,12 @@ import os
 import re
 import shlex
 import shutil
+import stat
 import subprocess
 import sys
 import tempfile
+
+import h5py
 
 H5 = "dataset/data/main_data.hdf5"
 META = "dataset/data/metadata.json"
@@ -78,6 +82,20 @@ ROWS = [
          stderr=r"main_data.hdf5: damaged \(sha256"),
     dict(name="inspect garbage hdf5 without checksum", args="inspect {dir}/dataset",
          setup=["dataset", "not_ours", "garbage"], stderr=r"main_data.hdf5: not a readable HDF5"),
+    # cfgail inspect, train --demos: parts of a checksummed file stored elsewhere
+    dict(name="inspect an external link to a FIFO", args="inspect {dir}/dataset", timeout=30,
+         setup=["dataset", "external_link"],
+         stderr=r"main_data.hdf5: episode_0/actions: an external link; expected a group or "
+                r"dataset of this file"),
+    dict(name="train --demos with an external link to a FIFO", timeout=30,
+         args="train --env FetchReach --demos {dir}/dataset --run {dir}/new",
+         setup=["dataset", "external_link"], stderr=r"episode_0/actions: an external link"),
+    dict(name="inspect a soft link", args="inspect {dir}/dataset", timeout=30,
+         setup=["dataset", "soft_link"], stderr=r"episode_0/actions: a soft link"),
+    dict(name="inspect external raw storage on a FIFO", args="inspect {dir}/dataset", timeout=30,
+         setup=["dataset", "external_storage"],
+         stderr=r"episode_0/actions: its values are stored in other files; expected them in "
+                r"this file"),
     dict(name="inspect truncated hdf5 without checksum", args="inspect {dir}/dataset",
          setup=["dataset", "not_ours", "truncate"], stderr=r"main_data.hdf5: "),
     dict(name="inspect empty hdf5 without checksum", args="inspect {dir}/dataset",
@@ -224,6 +242,32 @@ def edit_state(d, edit):
         json.dump(state, f)
 
 
+def relink_hdf5(d, edit):
+    """edit(h5py file) on the row's main_data.hdf5, then its checksum recorded in metadata.json
+    again: the file is exactly what metadata.json vouches for."""
+    with h5py.File(os.path.join(d, H5), "r+") as f:
+        edit(f)
+    with open(os.path.join(d, H5), "rb") as f:
+        sha = hashlib.sha256(f.read()).hexdigest()
+    edit_metadata(d, lambda m: m.update(main_data_sha256=sha))
+
+
+def actions_elsewhere(f, kind, d):
+    """Replaces episode_0/actions by `kind`: an external link or external raw storage naming the
+    FIFO d/fifo (a reader that follows it blocks forever), or a soft link."""
+    actions = f["episode_0/actions"][()]
+    del f["episode_0/actions"]
+    if kind == "external_link":
+        os.mkfifo(os.path.join(d, "fifo"))
+        f["episode_0/actions"] = h5py.ExternalLink("fifo", "/actions")
+    elif kind == "soft_link":
+        f["episode_0/actions"] = h5py.SoftLink("/episode_1/actions")
+    else:
+        os.mkfifo(os.path.join(d, "fifo"))
+        f.create_dataset("episode_0/actions", shape=actions.shape, dtype=actions.dtype,
+                         external=[("fifo", 0, actions.nbytes)])
+
+
 def claim_push(metadata):
     metadata["env_spec"] = metadata["env_spec"].replace("FetchReach-v4", "FetchPush-v4")
 
@@ -250,6 +294,9 @@ FIXTURES = {
         d, lambda m: m.update(total_episodes=0, total_steps=0)),
     "json_steps_99": lambda d, t: edit_metadata(d, lambda m: m.update(total_steps=99)),
     "claims_push": lambda d, t: edit_metadata(d, claim_push),
+    "external_link": lambda d, t: relink_hdf5(d, lambda f: actions_elsewhere(f, "external_link", d)),
+    "soft_link": lambda d, t: relink_hdf5(d, lambda f: actions_elsewhere(f, "soft_link", d)),
+    "external_storage": lambda d, t: relink_hdf5(d, lambda f: actions_elsewhere(f, "storage", d)),
     # a finished one-epoch FetchReach her run (made beside the template dataset)
     "run": lambda d, t: shutil.copytree(os.path.join(os.path.dirname(t), "run"),
                                         os.path.join(d, "run")),
@@ -272,6 +319,8 @@ def snapshot(folder):
             rel = os.path.relpath(path, folder)
             if os.path.islink(path) or os.path.isdir(path):
                 entries[rel] = "folder" if os.path.isdir(path) else "link"
+            elif stat.S_ISFIFO(os.stat(path).st_mode):
+                entries[rel] = "fifo"
             else:
                 with open(path, "rb") as f:
                     entries[rel] = hashlib.sha256(f.read()).hexdigest()
@@ -297,9 +346,9 @@ def check_row(row, binary, template, folder):
     args = [part.replace("{dir}", folder) for part in shlex.split(row["args"])]
     try:
         result = subprocess.run([binary] + args, cwd=folder, capture_output=True, text=True,
-                                timeout=300)
+                                timeout=row.get("timeout", 300))
     except subprocess.TimeoutExpired:
-        return ["timed out after 300 s"]
+        return [f"timed out after {row.get('timeout', 300)} s"]
     problems = []
     if result.returncode != row.get("exit", 1):
         problems.append(f"exit code {result.returncode}, expected {row.get('exit', 1)}")

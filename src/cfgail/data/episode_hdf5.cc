@@ -92,9 +92,9 @@ Episode ReadEpisode(hid_t file, int index, const DatasetInfo& info, const std::s
   episode.rewards = ReadDoubles(group.get(), "rewards", {steps}, where);
   episode.terminations = ReadBools(group.get(), "terminations", steps, where);
   episode.truncations = ReadBools(group.get(), "truncations", steps, where);
-  if (HasLink(group.get(), "infos")) {
+  if (HasLink(group.get(), "infos", where)) {
     H5Id infos = OpenGroup(group.get(), "infos", where);
-    if (HasLink(infos.get(), "success")) {
+    if (HasLink(infos.get(), "success", where + "infos/")) {
       episode.success = ReadBools(infos.get(), "success", steps + 1, where + "infos/");
     }
   }

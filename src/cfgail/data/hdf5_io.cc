@@ -143,9 +143,15 @@ H5Id OpenArray(hid_t parent, const std::string& name, H5T_class_t type_class,
                const std::string& type_name, const std::vector<hsize_t>& shape,
                const std::string& where) {
   const std::string what = where + name;
-  if (!HasLink(parent, name)) throw Error(what + ": missing field");
+  if (!HasLink(parent, name, where)) throw Error(what + ": missing field");
   H5Id dataset = Own(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), H5Dclose,
                      what + ": not a readable dataset (corrupt file?)");
+  // its values must lie in this file: no external raw-data files, no virtual dataset's sources
+  H5Id create_list = Own(H5Dget_create_plist(dataset.get()), H5Pclose, what + ": unreadable");
+  const int outside_files = Check(H5Pget_external_count(create_list.get()), what + ": unreadable");
+  if (outside_files > 0 || H5Pget_layout(create_list.get()) == H5D_VIRTUAL) {
+    throw Error(what + ": its values are stored in other files; expected them in this file");
+  }
   H5Id type = Own(H5Dget_type(dataset.get()), H5Tclose, what + ": unreadable dtype");
   if (H5Tget_class(type.get()) != type_class) throw Error(what + ": expected dtype " + type_name);
   H5Id space = Own(H5Dget_space(dataset.get()), H5Sclose, what + ": unreadable shape");
@@ -248,13 +254,20 @@ H5Id CreateGroup(hid_t parent, const std::string& name, const std::string& where
 }
 
 H5Id OpenGroup(hid_t parent, const std::string& name, const std::string& where) {
-  if (!HasLink(parent, name)) throw Error(where + name + ": missing group");
+  if (!HasLink(parent, name, where)) throw Error(where + name + ": missing group");
   return Own(H5Gopen2(parent, name.c_str(), H5P_DEFAULT), H5Gclose,
              where + name + ": not a readable group (corrupt file?)");
 }
 
-bool HasLink(hid_t parent, const std::string& name) {
-  return H5Lexists(parent, name.c_str(), H5P_DEFAULT) > 0;
+bool HasLink(hid_t parent, const std::string& name, const std::string& where) {
+  if (H5Lexists(parent, name.c_str(), H5P_DEFAULT) <= 0) return false;
+  H5L_info_t info;  // HDF5 1.10 (Debian bookworm's)
+  Check(H5Lget_info(parent, name.c_str(), &info, H5P_DEFAULT), where + name + ": unreadable link");
+  if (info.type == H5L_TYPE_HARD) return true;
+  const std::string kind = info.type == H5L_TYPE_EXTERNAL ? "an external link"
+                           : info.type == H5L_TYPE_SOFT   ? "a soft link"
+                                                          : "a user-defined link";
+  throw Error(where + name + ": " + kind + "; expected a group or dataset of this file");
 }
 
 hsize_t CountLinks(hid_t group, const std::string& where) {

@@ -55,7 +55,10 @@ H5Id OpenHdf5Image(const std::string& bytes, const std::string& where);
 H5Id CreateGroup(hid_t parent, const std::string& name, const std::string& where);
 // Opens group `name`; throws "<where><name>: missing group" when there is none.
 H5Id OpenGroup(hid_t parent, const std::string& name, const std::string& where);
-bool HasLink(hid_t parent, const std::string& name);
+// Whether `parent` holds `name` as an object of this file (a hard link); throws "<where><name>:
+// an external/soft link; expected a group or dataset of this file" for any other kind of link,
+// since following one would read (or block on) whatever it names outside the checked bytes.
+bool HasLink(hid_t parent, const std::string& name, const std::string& where);
 // Number of links (groups and datasets) directly under `group`.
 hsize_t CountLinks(hid_t group, const std::string& where);
 
