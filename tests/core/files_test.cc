@@ -162,24 +162,59 @@ TEST(FilesTest, RemoveStaleStagingRemovesOnlyStagingOfDeadProcesses) {
   const pid_t dead = fork();
   if (dead == 0) _exit(0);
   waitpid(dead, nullptr, 0);
-  const std::string alive = std::to_string(getpid());
-  const std::vector<std::string> entries = {".x.tmp" + std::to_string(dead) + "_0",
-                                            ".x.tmp" + alive + "_1", ".x.tmpfoo",
-                                            ".y.tmp" + std::to_string(dead) + "_0", "x"};
+  const auto staging = [&](const std::string& target, pid_t pid, int n) {
+    return StagingSibling(dir / target, pid, n).filename().string();
+  };
+  // a user's names of the staging pattern without cfgail's tag are never staging
+  const std::string untagged = ".x.tmp" + std::to_string(dead) + "_3";
+  const std::vector<std::string> entries = {staging("x", dead, 0), staging("x", getpid(), 1),
+                                            ".x.tmpfoo", untagged, untagged + ".0badc0de",
+                                            staging("y", dead, 0), "x"};
   for (const std::string& name : entries) {
     WriteFileAtomic(dir / name, "entry");
   }
-  fs::create_directories(dir / (".x.tmp" + std::to_string(dead) + "_2") / "data");
+  fs::create_directories(dir / staging("x", dead, 2) / "data");
   EXPECT_EQ(RemoveStaleStaging(dir / "x"), 2);
-  EXPECT_EQ(Names(dir), (std::vector<std::string>{".x.tmp" + alive + "_1", ".x.tmpfoo",
-                                                  ".y.tmp" + std::to_string(dead) + "_0", "x"}));
+  std::vector<std::string> kept = {".x.tmpfoo", untagged, untagged + ".0badc0de", "x"};
+  std::sort(kept.begin(), kept.end());
+  std::vector<std::string> expected = kept;
+  expected.push_back(staging("x", getpid(), 1));
+  expected.push_back(staging("y", dead, 0));
+  std::sort(expected.begin(), expected.end());
+  EXPECT_EQ(Names(dir), expected);
   EXPECT_EQ(RemoveStaleStaging(dir / "x", StagingScope::kAll), 1);
-  EXPECT_EQ(Names(dir),
-            (std::vector<std::string>{".x.tmpfoo", ".y.tmp" + std::to_string(dead) + "_0", "x"}));
+  // the whole folder's: every target's staging
+  EXPECT_EQ(RemoveStaleStagingIn(dir, StagingScope::kAll), 1);
+  EXPECT_EQ(Names(dir), kept);
   // long names: the hashed staging name is recognised too
   const fs::path long_target = dir / std::string(250, 'l');
   fs::create_directories(TempSibling(long_target));
   EXPECT_EQ(RemoveStaleStaging(long_target, StagingScope::kAll), 1);
+}
+
+TEST(FilesTest, ReplaceWithRefuseKeepsATargetThatAppeared) {
+  const fs::path dir = FreshDir("refuse");
+  fs::create_directories(dir / "staged");
+  WriteFileAtomic(dir / "staged" / "a", "new");
+  fs::create_directories(dir / "target");
+  WriteFileAtomic(dir / "target" / "notes.txt", "mine");
+  EXPECT_THROW(
+      {
+        try {
+          ReplaceWith(dir / "staged", dir / "target", IfTargetExists::kRefuse);
+        } catch (const Error& e) {
+          EXPECT_NE(std::string(e.what()).find("target: appeared while this was being written"),
+                    std::string::npos)
+              << e.what();
+          throw;
+        }
+      },
+      Error);
+  EXPECT_EQ(ReadFile(dir / "target" / "notes.txt"), "mine");
+  EXPECT_EQ(ReadFile(dir / "staged" / "a"), "new");
+  ReplaceWith(dir / "staged", dir / "fresh", IfTargetExists::kRefuse);
+  EXPECT_EQ(ReadFile(dir / "fresh" / "a"), "new");
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -98,10 +98,13 @@ TEST(MinariDatasetTest, StagingOfDeadWritersIsRemovedOnWrite) {
   const pid_t dead = fork();
   if (dead == 0) _exit(0);
   waitpid(dead, nullptr, 0);
-  const fs::path stale = dir.parent_path() / (".demos.tmp" + std::to_string(dead) + "_0");
+  const fs::path stale = StagingSibling(dir, dead, 0);
   WriteFileAtomic(stale / "data" / "main_data.hdf5", "half a file");
+  // a user's folder of the staging pattern (no cfgail tag) stays
+  const fs::path users = dir.parent_path() / (".demos.tmp" + std::to_string(dead) + "_1");
+  WriteFileAtomic(users / "notes.txt", "mine");
   WriteDataset(dir, MakeInfo(25), MakeEpisodes(25));
-  EXPECT_EQ(Names(dir.parent_path()), std::vector<std::string>{"demos"});
+  EXPECT_EQ(Names(dir.parent_path()), (std::vector<std::string>{users.filename(), "demos"}));
 }
 
 TEST(MinariDatasetTest, LongDatasetNames) {

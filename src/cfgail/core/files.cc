@@ -62,10 +62,21 @@ std::string StagingPrefix(const fs::path& target) {
   return "." + name + ".tmp";
 }
 
-// the pid in "<prefix><pid>_<n>", or -1 when `name` is not a staging sibling
+// the tag that marks a staging name as cfgail's: 8 hex of the SHA-256 of the rest of the name
+std::string StagingTag(const std::string& untagged) {
+  return Sha256Hex("cfgail staging " + untagged).substr(0, 8);
+}
+
+// the pid in "<prefix><pid>_<n>.<tag>" with the tag of the rest, or -1 when `name` is not a
+// staging sibling of cfgail's (a user's ".x.tmp5_3" carries no valid tag)
 pid_t StagingPid(const std::string& name, const std::string& prefix) {
   if (name.compare(0, prefix.size(), prefix) != 0) return -1;
-  const std::string rest = name.substr(prefix.size());
+  const size_t dot = name.rfind('.');
+  if (dot == std::string::npos || dot < prefix.size() ||
+      name.substr(dot + 1) != StagingTag(name.substr(0, dot))) {
+    return -1;
+  }
+  const std::string rest = name.substr(prefix.size(), dot - prefix.size());
   const size_t underscore = rest.find('_');
   const auto digits = [](const std::string& s) {
     return !s.empty() && s.size() < 10 && s.find_first_not_of("0123456789") == std::string::npos;
@@ -109,12 +120,43 @@ void ExchangeInto(const fs::path& staged, const fs::path& target) {
   fs::remove_all(staged, ignored);
 }
 
+// the staging prefix of any name ".<name>.tmp<pid>_<n>.<tag>" (up to its last ".tmp"), or ""
+std::string AnyStagingPrefix(const std::string& name) {
+  const size_t at = name.rfind(".tmp");
+  return name.size() > 1 && name[0] == '.' && at != std::string::npos && at > 0
+             ? name.substr(0, at + 4)
+             : std::string();
+}
+
+// the removal of the staging entries of `folder` whose name passes `prefix_of` (which gives the
+// staging prefix a name would have, or "" for none) and whose process `scope` selects
+int RemoveStagingWhere(const fs::path& folder, StagingScope scope,
+                       const std::function<std::string(const std::string&)>& prefix_of) {
+  // collect first: removing while iterating may skip entries
+  std::vector<fs::path> stale;
+  std::error_code error;
+  for (fs::directory_iterator it(folder, error), end; !error && it != end; it.increment(error)) {
+    const std::string name = it->path().filename().string();
+    const std::string prefix = prefix_of(name);
+    const pid_t pid = prefix.empty() ? -1 : StagingPid(name, prefix);
+    if (pid < 0) continue;
+    if (scope == StagingScope::kAll || !ProcessAlive(pid)) stale.push_back(it->path());
+  }
+  int removed = 0;
+  for (const fs::path& path : stale) removed += fs::remove_all(path, error) > 0 ? 1 : 0;
+  return removed;
+}
+
 }  // namespace
+
+fs::path StagingSibling(const fs::path& path, pid_t pid, int n) {
+  const std::string untagged = StagingPrefix(path) + std::to_string(pid) + "_" + std::to_string(n);
+  return path.parent_path() / (untagged + "." + StagingTag(untagged));
+}
 
 fs::path TempSibling(const fs::path& path) {
   static std::atomic<int> counter{0};
-  return path.parent_path() /
-         (StagingPrefix(path) + std::to_string(getpid()) + "_" + std::to_string(counter++));
+  return StagingSibling(path, getpid(), counter++);
 }
 
 void SyncPath(const fs::path& path) {
@@ -171,7 +213,7 @@ std::string ReadFile(const fs::path& path) {
   return text;
 }
 
-void ReplaceWith(const fs::path& staged, const fs::path& target) {
+void ReplaceWith(const fs::path& staged, const fs::path& target, IfTargetExists if_exists) {
   CreateParent(target);
   // an absent target: a plain move that never overwrites (a rename where the flag is unknown)
   if (renameat2(AT_FDCWD, staged.c_str(), AT_FDCWD, target.c_str(), RENAME_NOREPLACE) == 0) {
@@ -180,7 +222,8 @@ void ReplaceWith(const fs::path& staged, const fs::path& target) {
   }
   const int error = errno;
   std::error_code ignored;
-  if (error == EINVAL && !fs::exists(fs::symlink_status(target, ignored))) {
+  const bool target_exists = fs::exists(fs::symlink_status(target, ignored));
+  if (error == EINVAL && !target_exists) {
     if (std::rename(staged.c_str(), target.c_str()) != 0)
       ThrowOs(target, "cannot move into place", errno);
     SyncPath(FolderOf(target));
@@ -188,23 +231,26 @@ void ReplaceWith(const fs::path& staged, const fs::path& target) {
   }
   if (error != EEXIST && error != EINVAL)
     ThrowOs(target, "cannot move " + staged.string() + " into place", error);
+  if (if_exists == IfTargetExists::kRefuse) {
+    throw Error(target.string() + ": appeared while this was being written; not replaced");
+  }
   ExchangeInto(staged, target);
 }
 
 int RemoveStaleStaging(const fs::path& target, StagingScope scope) {
   const std::string prefix = StagingPrefix(target);
-  // collect first: removing while iterating may skip entries
-  std::vector<fs::path> stale;
-  std::error_code error;
-  for (fs::directory_iterator it(FolderOf(target), error), end; !error && it != end;
-       it.increment(error)) {
-    const pid_t pid = StagingPid(it->path().filename().string(), prefix);
-    if (pid < 0) continue;
-    if (scope == StagingScope::kAll || !ProcessAlive(pid)) stale.push_back(it->path());
-  }
-  int removed = 0;
-  for (const fs::path& path : stale) removed += fs::remove_all(path, error) > 0 ? 1 : 0;
-  return removed;
+  return RemoveStagingWhere(FolderOf(target), scope,
+                            [&](const std::string&) { return prefix; });
+}
+
+int RemoveStaleStagingIn(const fs::path& folder, StagingScope scope) {
+  return RemoveStagingWhere(folder, scope, AnyStagingPrefix);
+}
+
+bool IsStagingSibling(const fs::path& path) {
+  const std::string name = path.filename().string();
+  const std::string prefix = AnyStagingPrefix(name);
+  return !prefix.empty() && StagingPid(name, prefix) >= 0;
 }
 
 }  // namespace cfgail

@@ -4,6 +4,8 @@
 // error names the path and the OS reason.
 #pragma once
 
+#include <sys/types.h>
+
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -29,15 +31,21 @@ void ReadFileBlocks(const std::filesystem::path& path,
 // fsyncs a file or folder; throws Error naming the path and the OS reason.
 void SyncPath(const std::filesystem::path& path);
 
-// A staging sibling of `path`, `.<name>.tmp<pid>_<n>` in the same folder (unique per process and
-// call); names too long for NAME_MAX are shortened and given a hash.
+// A staging sibling of `path`, `.<name>.tmp<pid>_<n>.<tag>` in the same folder (unique per
+// process and call); names too long for NAME_MAX are shortened and given a hash. The tag (8 hex
+// of a hash of the rest) marks the name as cfgail's: clean-up removes nothing without it.
 std::filesystem::path TempSibling(const std::filesystem::path& path);
+// The staging sibling of `path` that process `pid` names in its call `n` of TempSibling.
+std::filesystem::path StagingSibling(const std::filesystem::path& path, pid_t pid, int n);
 
 // Promotes `staged` to `target` atomically: a rename where `target` is absent, else one
 // renameat2(RENAME_EXCHANGE) swap, after which the old copy (now at `staged`) is removed. At every
 // instant one complete `target` exists. Refuses a `target` of another kind (file vs folder) and
-// file systems without RENAME_EXCHANGE with an Error, leaving both in place.
-void ReplaceWith(const std::filesystem::path& staged, const std::filesystem::path& target);
+// file systems without RENAME_EXCHANGE with an Error, leaving both in place. kRefuse: a `target`
+// that exists (one that appeared since the caller checked) is an Error, and both stay as they are.
+enum class IfTargetExists { kReplace, kRefuse };
+void ReplaceWith(const std::filesystem::path& staged, const std::filesystem::path& target,
+                 IfTargetExists if_exists = IfTargetExists::kReplace);
 
 // Which staging siblings RemoveStaleStaging removes: those of dead processes (safe at any time),
 // or all of them (only for the holder of the folder's RunLock, when no other writer can run).
@@ -47,5 +55,10 @@ enum class StagingScope { kDeadProcesses, kAll };
 // many it removed. Nothing else is touched.
 int RemoveStaleStaging(const std::filesystem::path& target,
                        StagingScope scope = StagingScope::kDeadProcesses);
+// The same for the staging siblings of every target in `folder` (not below it).
+int RemoveStaleStagingIn(const std::filesystem::path& folder,
+                         StagingScope scope = StagingScope::kDeadProcesses);
+// Whether `path` is named as a TempSibling (of any target), its cfgail tag included.
+bool IsStagingSibling(const std::filesystem::path& path);
 
 }  // namespace cfgail

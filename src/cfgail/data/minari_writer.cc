@@ -38,15 +38,18 @@ bool IsCfgailDataset(const fs::path& data) {
   }
 }
 
-// writes the staged data/ folder and promotes it to `target`/data
+// writes the staged data/ folder and promotes it to `target`/data (over an existing one only
+// where `overwrite` allows: a data/ that appeared since the check is never replaced otherwise)
 void StageAndPromote(const fs::path& staged, const fs::path& target, const std::string& bytes,
-                     const Metadata& metadata) {
+                     const Metadata& metadata, Overwrite overwrite) {
   const fs::path staged_data = staged / kDataFolder;
   fs::create_directories(staged_data);
   WriteFileAtomic(staged_data / kHdf5FileName, bytes);
   WriteJsonFile(staged_data / kMetadataFileName, MetadataToJson(metadata, bytes.size() / 1e6));
   fs::create_directories(target);
-  ReplaceWith(staged_data, target / kDataFolder);
+  ReplaceWith(staged_data, target / kDataFolder,
+              overwrite == Overwrite::kOwnDataset ? IfTargetExists::kReplace
+                                                  : IfTargetExists::kRefuse);
 }
 
 }  // namespace
@@ -107,7 +110,7 @@ void WriteDataset(const fs::path& dir, const DatasetInfo& info,
     if (!target_existed) fs::remove(target, ignored);
   };
   try {
-    StageAndPromote(staged, target, bytes, metadata);
+    StageAndPromote(staged, target, bytes, metadata, overwrite);
     fs::remove_all(staged);
   } catch (const fs::filesystem_error& e) {
     clean_up();

@@ -2,6 +2,7 @@
 
 #include <torch/torch.h>
 
+#include <array>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -64,6 +65,30 @@ void CheckRanks(const fs::path& run_dir, int ranks, const Collective* world) {
 
 // In a run directory from a start's first write until its config.json: the folder is cfgail's.
 constexpr const char* kStartMarker = ".cfgail-starting";
+
+// What a start writes into its run directory (with their staging siblings): all that a failed or
+// unfinished start removes, so that nothing else in the folder is touched.
+constexpr std::array<const char*, 7> kStartEntries = {
+    kStartMarker, "checkpoint", "rewards", "demos", "progress.csv", "run.json", "config.json"};
+
+bool IsStartEntry(const fs::path& name) {
+  return IsStagingSibling(name) ||
+         std::find(kStartEntries.begin(), kStartEntries.end(), name.string()) != kStartEntries.end();
+}
+
+void RemoveWhatAStartWrites(const fs::path& run_dir) {
+  std::error_code ignored;
+  for (const char* name : kStartEntries) fs::remove_all(run_dir / name, ignored);
+  RemoveStaleStagingIn(run_dir, StagingScope::kAll);
+}
+
+// whether `lock` is a run lock as RunLock writes it: empty (being created) or "<pid>\n"
+bool IsRunLockFile(const fs::path& lock) {
+  const std::string text = ReadFile(lock);
+  return text.empty() || (text.size() < 16 && text.back() == '\n' &&
+                          text.find_first_not_of("0123456789") == text.size() - 1 &&
+                          text.size() > 1);
+}
 
 }  // namespace
 
@@ -255,11 +280,15 @@ std::unique_ptr<Trainer> Trainer::Create(const TrainConfig& config_in, const fs:
       throw Error(run_dir.string() + ": already holds a run; continue it with --resume " +
                   run_dir.string() + " or choose another --run");
     }
-    if (fs::exists(marker)) return;
     // a start killed while writing its marker leaves only the marker's staging file
     RemoveStaleStaging(marker, StagingScope::kDeadProcesses);
     for (const fs::path& p : Entries(run_dir)) {
-      if (p.filename() != ".lock") {
+      if (p.filename() == ".lock" && !IsRunLockFile(p)) {
+        throw Error(run_dir.string() + ": holds a .lock that is not a cfgail run lock: choose a "
+                    "new or empty --run directory");
+      }
+      // an unfinished start's own entries are its to remove, any other is the user's
+      if (p.filename() != ".lock" && !(fs::exists(marker) && IsStartEntry(p.filename()))) {
         throw Error(run_dir.string() + ": not empty and not a cfgail run (no config.json; holds " +
                     p.filename().string() + "): choose a new or empty --run directory");
       }
@@ -273,6 +302,7 @@ std::unique_ptr<Trainer> Trainer::Create(const TrainConfig& config_in, const fs:
     created = created.parent_path();
   }
   const bool existed = fs::exists(run_dir);
+  const bool lock_existed = fs::exists(run_dir / ".lock");
   fs::create_directories(run_dir);
   std::unique_ptr<Impl> impl;
   bool ours = false;  // this process holds the lock and has marked the folder
@@ -280,9 +310,7 @@ std::unique_ptr<Trainer> Trainer::Create(const TrainConfig& config_in, const fs:
     auto lock = std::make_unique<RunLock>(run_dir);
     check_empty();
     // an unfinished start's files go; the marker says the folder is this start's until config.json
-    for (const fs::path& p : Entries(run_dir)) {
-      if (p.filename() != ".lock") fs::remove_all(p);
-    }
+    RemoveWhatAStartWrites(run_dir);
     WriteFileAtomic(marker, "a cfgail run being started (no config.json yet)\n");
     ours = true;
     impl = std::make_unique<Impl>(config, run_dir, std::move(lock), world);
@@ -303,12 +331,16 @@ std::unique_ptr<Trainer> Trainer::Create(const TrainConfig& config_in, const fs:
     fs::remove(marker);
   } catch (...) {
     // a start that fails (bad demos, a full disk, another process) leaves no run behind: what it
-    // wrote into the directory, which was empty, goes
+    // wrote goes, then the folders it created while they are empty (another's files stay)
     std::error_code ignored;
     if (ours) {
-      for (const fs::path& p : Entries(run_dir)) fs::remove_all(p, ignored);
+      RemoveWhatAStartWrites(run_dir);
+      if (!lock_existed) fs::remove(run_dir / ".lock", ignored);
     }
-    if (!existed && ours) fs::remove_all(created, ignored);
+    if (!existed && ours) {
+      for (fs::path p = run_dir; fs::remove(p, ignored) && p != created; p = p.parent_path()) {
+      }
+    }
     throw;
   }
   return std::unique_ptr<Trainer>(new Trainer(std::move(impl)));
@@ -333,9 +365,8 @@ std::unique_ptr<Trainer> Trainer::Load(const fs::path& run_dir, int epochs, Coll
   if (RankOf(world) == 0) {
     lock = std::make_unique<RunLock>(run_dir);
     // staging left by a killed process of this run (this one holds the lock: no other writes)
-    for (const char* name : {"checkpoint", "progress.csv", "config.json", "run.json"}) {
-      RemoveStaleStaging(run_dir / name, StagingScope::kAll);
-    }
+    RemoveStaleStagingIn(run_dir, StagingScope::kAll);
+    RemoveStaleStagingIn(run_dir / "rewards", StagingScope::kAll);
   }
   if (epochs > 0) config.epochs = std::max(config.epochs, epochs);
   auto impl = std::make_unique<Impl>(config, run_dir, std::move(lock), world);

@@ -1,0 +1,90 @@
+// A run's start touches only what it writes: an unfinished start's marker does not make the
+// user's files in the folder its own, a .lock of the user's is not taken over, and a failing
+// start removes its own files and the folders it made while they are empty, never what another
+// process wrote there meanwhile.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <filesystem>
+#include <string>
+#include <thread>
+
+#include "cfgail/core/error.h"
+#include "cfgail/core/files.h"
+#include "cfgail/train/trainer.h"
+#include "tests/data/dataset_fixtures.h"
+#include "tiny_run.h"
+
+namespace cfgail::train {
+namespace {
+namespace fs = std::filesystem;
+
+fs::path FreshDir(const std::string& name) { return train::FreshDir("run_start_test", name); }
+
+// the message of the Error that `create` throws ("" when it throws none)
+template <typename F>
+std::string ErrorOf(F&& create) {
+  try {
+    create();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(RunStartTest, AnUnfinishedStartsMarkerDoesNotTakeTheUsersFiles) {
+  // a start killed before its first checkpoint, then the user's dataset written into the folder
+  const fs::path run = FreshDir("unfinished") / "run";
+  WriteFileAtomic(run / ".cfgail-starting", "a cfgail run being started\n");
+  WriteFileAtomic(run / "checkpoint" / "ddpg.pt", "half");
+  WriteFileAtomic(run / "data" / "notes.txt", "mine");
+  const std::string error = ErrorOf([&] { Trainer::Create(TinyConfig("her"), run); });
+  EXPECT_NE(error.find("not empty and not a cfgail run (no config.json; holds data)"),
+            std::string::npos)
+      << error;
+  EXPECT_EQ(ReadFile(run / "data" / "notes.txt"), "mine");
+  // without the user's files the unfinished start is cfgail's to continue
+  fs::remove_all(run / "data");
+  Trainer::Create(TinyConfig("her"), run);
+  EXPECT_TRUE(fs::exists(run / "config.json"));
+  EXPECT_FALSE(fs::exists(run / ".cfgail-starting"));
+}
+
+TEST(RunStartTest, AUsersLockFileIsNotTakenOver) {
+  const fs::path run = FreshDir("lock") / "run";
+  WriteFileAtomic(run / ".lock", "my notes\n");
+  const std::string error = ErrorOf([&] { Trainer::Create(TinyConfig("her"), run); });
+  EXPECT_NE(error.find("holds a .lock that is not a cfgail run lock"), std::string::npos) << error;
+  EXPECT_EQ(ReadFile(run / ".lock"), "my notes\n");
+}
+
+TEST(RunStartTest, AFailingStartRemovesOnlyWhatItWrote) {
+  // demos of 30-step episodes: refused after the start has made its folders and files
+  const fs::path root = FreshDir("failing");
+  data::DatasetInfo info = data::MakeInfo(10, "FetchReach");
+  data::WriteDataset(root / "short_demos", info,
+                     {data::MakeEpisode(10, 30, 1), data::MakeEpisode(10, 30, 2)});
+  TrainConfig config = TinyConfig("goalgail");
+  config.demos = (root / "short_demos").string();
+  const fs::path outer = root / "new", run = outer / "a" / "run";
+  // another process writes into the folders the start made, while it runs
+  std::atomic<bool> during_start{false};
+  std::thread other([&] {
+    while (!fs::exists(run / ".cfgail-starting")) std::this_thread::yield();
+    WriteFileAtomic(outer / "notes.txt", "mine");
+    WriteFileAtomic(run / "theirs.txt", "mine");
+    during_start = fs::exists(run / ".cfgail-starting");
+  });
+  const std::string error = ErrorOf([&] { Trainer::Create(config, run); });
+  other.join();
+  ASSERT_TRUE(during_start) << "the start ended before the other files were written";
+  EXPECT_NE(error.find("demo episodes must have 50 steps, got 30"), std::string::npos) << error;
+  EXPECT_EQ(ReadFile(outer / "notes.txt"), "mine");
+  EXPECT_EQ(ReadFile(run / "theirs.txt"), "mine");
+  std::vector<std::string> left;
+  for (const auto& entry : fs::directory_iterator(run)) left.push_back(entry.path().filename());
+  EXPECT_EQ(left, std::vector<std::string>{"theirs.txt"});
+}
+
+}  // namespace
+}  // namespace cfgail::train
