@@ -54,7 +54,14 @@ std::vector<double> Field(const py::dict& d, const char* key, const std::string&
   std::memcpy(v.data(), a.data(), sizeof(double) * v.size());
   return v;
 }
-std::vector<uint8_t> Flags(const std::vector<double>& v) {
+// a field of flags: each value must be 0 or 1 (False or True)
+std::vector<uint8_t> Flags(const std::vector<double>& v, const std::string& name) {
+  for (size_t k = 0; k < v.size(); ++k) {
+    if (v[k] != 0.0 && v[k] != 1.0) {
+      throw py::value_error(name + "[" + std::to_string(k) + "] is " + py::repr(py::float_(v[k])).cast<std::string>() +
+                            ": expected 0 or 1 (False or True)");
+    }
+  }
   return std::vector<uint8_t>(v.begin(), v.end());
 }
 
@@ -78,12 +85,13 @@ data::Episode DictToEpisode(const py::handle& item, int i, const env::GoalEnv& e
   e.achieved_goals = Field(obs, "achieved_goal", obs_where, {steps + 1, e.goal_dim});
   e.desired_goals = Field(obs, "desired_goal", obs_where, {steps + 1, e.goal_dim});
   e.rewards = Field(d, "rewards", where, {steps});
-  e.terminations = Flags(Field(d, "terminations", where, {steps}));
-  e.truncations = Flags(Field(d, "truncations", where, {steps}));
+  e.terminations = Flags(Field(d, "terminations", where, {steps}), where + "['terminations']");
+  e.truncations = Flags(Field(d, "truncations", where, {steps}), where + "['truncations']");
   if (d.contains("infos") && py::isinstance<py::dict>(d["infos"])) {
     const py::dict infos = d["infos"].cast<py::dict>();
     if (infos.contains("success")) {
-      e.success = Flags(Field(infos, "success", where + "['infos']", {steps + 1}));
+      e.success = Flags(Field(infos, "success", where + "['infos']", {steps + 1}),
+                        where + "['infos']['success']");
     }
   }
   return e;

@@ -3,7 +3,9 @@
 // released while MuJoCo steps, and the env's lock held: threads sharing one env take turns.
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <cstring>
+#include <utility>
 
 #include "cfgail/core/rng.h"
 #include "python/arrays.h"
@@ -53,6 +55,16 @@ py::object ComputeReward(const PyEnv& e, const py::handle& achieved, const py::h
   if (a.ndim() < 1 || a.shape(a.ndim() - 1) != gd) {
     throw py::value_error("compute_reward: expected goals of shape (..., " + std::to_string(gd) +
                           "), got " + ShapeText(a));
+  }
+  // a goal of nan or inf reaches nothing: refused, as step refuses such actions
+  for (const auto& [goals, name] : {std::pair{&a, "achieved_goal"}, std::pair{&d, "desired_goal"}}) {
+    for (py::ssize_t k = 0; k < goals->size(); ++k) {
+      if (!std::isfinite(goals->data()[k])) {
+        throw py::value_error(std::string("compute_reward: ") + name + " holds " +
+                              py::repr(py::float_(goals->data()[k])).cast<std::string>() +
+                              ": expected finite values");
+      }
+    }
   }
   const py::ssize_t n = a.size() / gd;
   std::vector<double> reward(static_cast<size_t>(n));

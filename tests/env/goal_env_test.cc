@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "cfgail/core/error.h"
 
 namespace cfgail::env {
@@ -18,6 +20,15 @@ TEST(SparseGoalRewardTest, BatchedHandValues) {
   EXPECT_EQ(reward[1], 0.0);
   EXPECT_EQ(reward[2], 0.0);  // -(d > threshold)
   EXPECT_EQ(reward[3], -1.0);
+}
+
+TEST(SparseGoalRewardTest, ANanGoalIsAFailureAsGoalReachedSays) {
+  const double achieved[] = {std::nan(""), 0, 0};
+  const double desired[] = {0, 0, 0};
+  double reward[1];
+  SparseGoalReward(achieved, desired, 1, 3, 0.05, reward);
+  EXPECT_EQ(reward[0], -1.0);
+  EXPECT_FALSE(GoalReached(achieved, desired, 3, 0.05));
 }
 
 TEST(GoalReachedTest, StrictThreshold) {

@@ -147,6 +147,21 @@ class ModuleTest(unittest.TestCase):
         with self.assertRaisesRegex(ValueError, r"episodes\[0\]\['actions'\]: expected shape \(n, 4\), got \(50, 3\)"):
             cfgail.write_dataset(os.path.join(self.tmp, "broken"), [broken], env="FetchPush")
         self.assertFalse(os.path.exists(os.path.join(self.tmp, "broken")))
+        # flags are 0 or 1: 256 is not False, 0.5 not a flag, 257 not True
+        first = data["episodes"][0]
+        for key, value, shown in (("terminations", 256, "256.0"), ("truncations", 0.5, "0.5")):
+            flags = np.zeros(50)
+            flags[3] = value
+            with self.assertRaisesRegex(ValueError, rf"episodes\[0\]\['{key}'\]\[3\] is {shown}: "
+                                                    r"expected 0 or 1 \(False or True\)"):
+                cfgail.write_dataset(os.path.join(self.tmp, "broken"), [dict(first, **{key: flags})],
+                                     env="FetchPush")
+        success = np.zeros(51)
+        success[0] = 257
+        with self.assertRaisesRegex(ValueError, r"\['infos'\]\['success'\]\[0\] is 257.0"):
+            cfgail.write_dataset(os.path.join(self.tmp, "broken"),
+                                 [dict(first, infos={"success": success})], env="FetchPush")
+        self.assertFalse(os.path.exists(os.path.join(self.tmp, "broken")))
 
     def test_policy_acts_as_cfgail_eval(self):
         run = self.run_dir
@@ -192,6 +207,9 @@ class ModuleTest(unittest.TestCase):
             env.step("up")
         with self.assertRaisesRegex(ValueError, r"seed: expected an integer from 0 to 2\*\*64 - 1"):
             env.reset(seed=-1)
+        with self.assertRaisesRegex(ValueError, r"compute_reward: achieved_goal holds nan: "
+                                                r"expected finite values"):
+            env.compute_reward(np.array([np.nan, 0.0, 0.0]), np.zeros(3), None)
         with self.assertRaisesRegex(ValueError, r"differ in shape"):
             env.compute_reward(np.zeros((2, 3)), np.zeros((3, 3)), None)
         with self.assertRaisesRegex(ValueError, r"obs\['observation'\]: expected shape \(25,\), got \(10,\)"):

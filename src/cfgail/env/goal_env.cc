@@ -19,10 +19,11 @@ double GoalDistance(const double* achieved, const double* desired, int goal_dim)
 
 void SparseGoalReward(const double* achieved, const double* desired, int n, int goal_dim,
                       double threshold, double* reward) {
-  // -(d > threshold), as the reference's float32 sparse reward
+  // -(d > threshold), as the reference's float32 sparse reward; a nan distance is a failure, as
+  // GoalReached says
   for (int i = 0; i < n; ++i) {
     const double d = GoalDistance(achieved + i * goal_dim, desired + i * goal_dim, goal_dim);
-    reward[i] = d > threshold ? -1.0 : 0.0;
+    reward[i] = d <= threshold ? 0.0 : -1.0;
   }
 }
 
