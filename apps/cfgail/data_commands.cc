@@ -48,7 +48,7 @@ void AddDemosCommand(CLI::App& app) {
   cmd->add_flag("--json", *json, "Print one JSON object (episodes, steps, success_rate) on stdout");
   cmd->add_flag("--force", *force,
                 "Replace an existing dataset that cfgail wrote at <out>/data (anything else "
-                "there is never replaced)");
+                "there is never replaced), and an existing --video or empty --frames folder");
   cmd->add_option("--video", video->video,
                   "Also render the recorded episodes into this MP4 (as `cfgail render` does)");
   AddVideoOptions(*cmd, *video);
@@ -56,6 +56,7 @@ void AddDemosCommand(CLI::App& app) {
     if (*episodes <= 0) {
       throw Error("--episodes must be a positive integer, got " + std::to_string(*episodes));
     }
+    video->force = *force;
     const bool render = !video->video.empty() || !video->frames.empty();
     if (render) viz::CheckVideoOptions(*video);
     const auto overwrite = *force ? data::Overwrite::kOwnDataset : data::Overwrite::kNever;

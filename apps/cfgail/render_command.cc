@@ -2,7 +2,10 @@
 // and writes the episodes as an MP4 and/or PNG frames, captioned with the goal distance, success
 // and D's reward; ShownEpisodes turns recorded episodes into what viz/ replays (also for
 // `cfgail demos --video`).
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
+#include <vector>
 
 #include "cfgail/core/error.h"
 #include "cfgail/env/fetch_env.h"
@@ -51,6 +54,22 @@ void AddVideoOptions(CLI::App& cmd, viz::VideoOptions& options) {
       ->capture_default_str();
 }
 
+// outputs inside the run's checkpoint/ would go with its next replacement: refused
+void RequireOutsideCheckpoint(const std::filesystem::path& run_dir,
+                              const std::vector<std::filesystem::path>& outputs) {
+  const std::filesystem::path checkpoint =
+      std::filesystem::weakly_canonical(run_dir / "checkpoint");
+  for (const std::filesystem::path& out : outputs) {
+    if (out.empty()) continue;
+    const std::filesystem::path full = std::filesystem::weakly_canonical(out);
+    const auto [end, _] = std::mismatch(checkpoint.begin(), checkpoint.end(), full.begin(), full.end());
+    if (end == checkpoint.end()) {
+      throw Error(out.string() + ": inside the run's checkpoint/, which each checkpoint "
+                  "replaces: expected a path outside it");
+    }
+  }
+}
+
 void AddRenderCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "render",
@@ -66,6 +85,8 @@ void AddRenderCommand(CLI::App& app) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--out", options->video, "MP4 to write (default DIR/render.mp4 unless --frames)");
+  cmd->add_flag("--force", options->force,
+                "Replace an existing MP4, or an existing empty --frames folder");
   AddVideoOptions(*cmd, *options);
   cmd->callback([=] {
     // every argument checked before the checkpoint is loaded
@@ -76,6 +97,7 @@ void AddRenderCommand(CLI::App& app) {
       options->video = std::filesystem::path(*dir) / "render.mp4";
     }
     viz::CheckVideoOptions(*options);
+    RequireOutsideCheckpoint(*dir, {options->video, options->frames});
     // the policy's test episodes and D along them
     std::unique_ptr<train::Trainer> trainer = train::Trainer::Open(*dir);
     const train::TrainConfig& config = trainer->Config();

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <string>
 
+#include "cfgail/core/files.h"
 #include "cfgail/viz/video_writer.h"
 #include "tests/apps/run_cli.h"
 
@@ -63,6 +64,15 @@ TEST(RenderCliTest, TwoEpisodesOfATinyCheckpoint) {
   EXPECT_EQ(Entries(out.parent_path()), 1);
 }
 
+TEST(RenderCliTest, ForceReplacesAnExistingVideo) {
+  const fs::path out = Fresh("force") / "v.mp4";
+  std::ofstream(out) << "old";
+  const Result r = RunCli("render " + TinyRun().string() +
+                          " --episodes 1 --width 32 --height 32 --force --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(viz::ReadVideoInfo(out).frames, 51);
+}
+
 TEST(RenderCliTest, DemosVideoShowsTheRecordedEpisodes) {
   const fs::path dir = Fresh("demos");
   const Result r = RunCli("demos --env FetchReach --episodes 2 --out " + (dir / "data").string() +
@@ -75,6 +85,8 @@ TEST(RenderCliTest, DemosVideoShowsTheRecordedEpisodes) {
 TEST(RenderCliTest, BadInputIsOneClearErrorAndNoFile) {
   const fs::path dir = Fresh("bad");
   std::ofstream(dir / "file") << "keep";
+  std::ofstream(dir / "old.mp4") << "mine";
+  fs::create_directories(dir / "frames");
   fs::create_directories(dir / "not_a_run");
   // a run without its checkpoint
   fs::create_directories(dir / "no_checkpoint");
@@ -95,17 +107,33 @@ TEST(RenderCliTest, BadInputIsOneClearErrorAndNoFile) {
            {"demos --env FetchReach --episodes 1 --out " + (dir / "d").string() + " --video " +
                 (dir / "v.avi").string(),
             "expected a video path ending in .mp4"},
+           // outputs of the user's, or where the next checkpoint would delete them
+           {"render " + TinyRun().string() + " --out " + (dir / "old.mp4").string(),
+            "old.mp4: exists; not replaced (--force replaces it)"},
+           {"render " + TinyRun().string() + " --frames " + (dir / "frames").string(),
+            "frames: exists; not replaced (--force replaces the empty folder)"},
+           {"demos --env FetchReach --episodes 1 --out " + (dir / "d").string() + " --video " +
+                (dir / "old.mp4").string(),
+            "old.mp4: exists; not replaced"},
+           {"render " + TinyRun().string() + " --out " +
+                (TinyRun() / "checkpoint" / "v.mp4").string(),
+            "inside the run's checkpoint/, which each checkpoint replaces"},
        }) {
     const Result r = RunCli(row.args);
     EXPECT_EQ(r.exit_code, 1) << row.args << "\n" << r.output;
     EXPECT_NE(r.output.find(row.mention), std::string::npos) << row.args << "\n" << r.output;
     EXPECT_NE(r.output.find("cfgail: error: "), std::string::npos) << r.output;
   }
-  // no video and no dataset anywhere, the three entries as they were
-  EXPECT_EQ(Entries(dir), 3);
+  // no video and no dataset anywhere, the five entries as they were
+  EXPECT_EQ(Entries(dir), 5);
   for (const auto& entry : fs::recursive_directory_iterator(dir)) {
-    EXPECT_NE(entry.path().extension(), ".mp4") << entry.path();
+    if (entry.path().filename() != "old.mp4") {
+      EXPECT_NE(entry.path().extension(), ".mp4") << entry.path();
+    }
   }
+  EXPECT_EQ(ReadFile(dir / "old.mp4"), "mine");
+  EXPECT_TRUE(fs::is_empty(dir / "frames"));
+  EXPECT_FALSE(fs::exists(TinyRun() / "checkpoint" / "v.mp4"));
   EXPECT_FALSE(fs::exists(dir / "d"));
   EXPECT_FALSE(fs::exists(TinyRun() / "render.mp4"));
   EXPECT_EQ(fs::file_size(dir / "file"), 4u);

@@ -85,6 +85,9 @@ void CheckVideoOptions(const VideoOptions& o) {
       throw Error(o.video.string() + ": expected a video path ending in .mp4");
     }
     if (fs::is_directory(o.video)) throw Error(o.video.string() + ": is a folder, expected a file");
+    if (fs::exists(o.video) && !o.force) {
+      throw Error(o.video.string() + ": exists; not replaced (--force replaces it)");
+    }
     if (fs::exists(parent) && !fs::is_directory(parent)) {
       throw Error(o.video.string() + ": " + parent.string() + " is not a folder");
     }
@@ -95,6 +98,9 @@ void CheckVideoOptions(const VideoOptions& o) {
     }
     if (!fs::is_empty(o.frames)) {
       throw Error(o.frames.string() + ": expected an empty or absent folder for the frames");
+    }
+    if (!o.force) {
+      throw Error(o.frames.string() + ": exists; not replaced (--force replaces the empty folder)");
     }
   }
 }

@@ -28,6 +28,7 @@ struct VideoOptions {
   int width = 480, height = 480;
   std::string camera = kDefaultCamera;
   std::string title;  // the caption's first line, e.g. "FetchPush  cf-goalgail  epoch 50"
+  bool force = false;  // replace an existing video, or an existing (empty) frames folder
 };
 
 struct VideoSummary {
@@ -42,7 +43,8 @@ inline constexpr int kVideoFps = 25;
 
 // Checks `options` before any work: an output named, an even frame size of 16..4096, the video a
 // .mp4 path that is not a folder and whose parent is a folder (or absent), the frames folder
-// absent or empty. Throws Error naming the option and what was expected.
+// absent or empty, and neither there already unless `force`. Throws Error naming the option and
+// what was expected.
 void CheckVideoOptions(const VideoOptions& options);
 
 // Replays and renders `episodes` (at least one) on `env` into options.video and/or
