@@ -111,6 +111,9 @@ void AddTrainCommand(CLI::App& app, const std::string& command_line) {
                       flag + " would change the run (only --epochs, --stop-after and --quiet apply)");
         }
       }
+      if (cmd->count("--epochs") > 0 && args->epochs <= 0) {
+        throw Error("--epochs must be a positive integer, got " + std::to_string(args->epochs));
+      }
       run_dir = args->resume;
       trainer = train::Trainer::Resume(run_dir, cmd->count("--epochs") ? args->epochs : 0, world);
       const std::string warning = trainer->RecordResume(command_line);

@@ -17,6 +17,7 @@ FIXTURES. Row keys:
   tmpfs   True: the row's folder is a 64 KiB tmpfs (root only; skipped with a message otherwise)
   timeout seconds the command may take, 300 unless given (a row that would hang gives less)
 """
+import gzip
 import hashlib
 import json
 import os
@@ -122,7 +123,12 @@ ROWS = [
     dict(name="train batch size beyond int", args="train --run {dir}/r --set batch_size=99999999999",
          stderr=r"'batch_size' must be an integer in"),
     dict(name="train sigma overflow", args="train --run {dir}/r --set scm.cf_sigma=1e999",
-         stderr=r"'scm.cf_sigma' must be a finite number, got \"1e999\""),
+         stderr=r"'scm.cf_sigma' must be a finite number within float32's range .*, got \"1e999\""),
+    dict(name="train a learning rate beyond float32", args="train --run {dir}/r --set ddpg.actor_lr=1e39",
+         stderr=r"'ddpg.actor_lr' must be a finite number within float32's range \(\|x\| <= 3.4e38\), got 1e\+39"),
+    dict(name="train a reward_clip beyond float32",
+         args="train --run {dir}/r --set discriminator.reward_clip=1e300",
+         stderr=r"'discriminator.reward_clip' must be a finite number within float32's range"),
     dict(name="train negative seed", args="train --run {dir}/r --seed -1", stderr=r"--seed"),
     dict(name="train a thousand threads", args="train --run {dir}/r --threads 1000",
          stderr=r"'threads' must be an integer in \[1, 256\], got 1000"),
@@ -164,6 +170,25 @@ ROWS = [
     dict(name="resume a row without success", args="train --resume {dir}/run",
          setup=["run", "row_without_success"],
          stderr=r"progress row 1 must be an object of numbers with 'test/success_rate'"),
+    dict(name="resume another run's checkpoint", args="train --resume {dir}/run",
+         setup=["run", "another_run_id"],
+         stderr=r"state.json: the checkpoint of another run \(run id '[0-9a-f]{16}', this run's "
+                r"run.json says '0123456789abcdef'\)"),
+    dict(name="resume a checkpoint without hashes", args="train --resume {dir}/run",
+         setup=["run", "no_hashes"], stderr=r"state.json: names no file hashes \('files'\)"),
+    dict(name="resume a bad reward samples row", args="train --resume {dir}/run",
+         setup=["run", "bad_samples_row"],
+         stderr=r"samples.csv.gz: row 2 is 'x,policy,1': expected epoch,source,d"),
+    dict(name="resume a run.json that is an array", args="train --resume {dir}/run",
+         setup=["run", "run_json_array"], stderr=r"run.json: expected a JSON object"),
+    dict(name="resume epoch 1e12", args="train --resume {dir}/run", setup=["run", "epoch_1e12"],
+         stderr=r"key 'epoch' must be an integer from -2147483648 to 2147483647, got 1000000000000"),
+    dict(name="resume epoch 1.5", args="train --resume {dir}/run", setup=["run", "epoch_1_5"],
+         stderr=r"key 'epoch' must be an integer .* got 1.5"),
+    dict(name="resume episodes 1e30", args="train --resume {dir}/run",
+         setup=["run", "episodes_1e30"], stderr=r"key 'episodes' must be an integer .* got 1e\+30"),
+    dict(name="resume --epochs -5", args="train --resume {dir}/run --epochs -5", setup=["run"],
+         stderr=r"--epochs must be a positive integer, got -5"),
     # cfgail eval and bench: arguments
     dict(name="eval zero episodes", args="eval {dir}/run --episodes 0", setup=["run"],
          stderr=r"--episodes must be positive, got 0"),
@@ -234,12 +259,21 @@ def damage_superblock(data):
 
 
 def edit_state(d, edit):
-    path = os.path.join(d, "run", "checkpoint", "state.json")
+    edit_json(os.path.join(d, "run", "checkpoint", "state.json"), edit)
+
+
+def edit_json(path, edit):
     with open(path) as f:
-        state = json.load(f)
-    edit(state)
+        value = json.load(f)
+    edit(value)
     with open(path, "w") as f:
-        json.dump(state, f)
+        json.dump(value, f)
+
+
+def write_bytes(path, data):
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "wb") as f:
+        f.write(data)
 
 
 def relink_hdf5(d, edit):
@@ -302,6 +336,16 @@ FIXTURES = {
                                         os.path.join(d, "run")),
     "flip_ddpg": lambda d, t: edit_file(os.path.join(d, "run", "checkpoint", "ddpg.pt"), flip_middle),
     "bad_torch_rng": lambda d, t: edit_state(d, lambda s: s.update(torch_rng="zz")),
+    "another_run_id": lambda d, t: edit_json(os.path.join(d, "run", "run.json"),
+                                             lambda r: r.update(run_id="0123456789abcdef")),
+    "epoch_1e12": lambda d, t: edit_state(d, lambda s: s.update(epoch=10**12)),
+    "epoch_1_5": lambda d, t: edit_state(d, lambda s: s.update(epoch=1.5)),
+    "episodes_1e30": lambda d, t: edit_state(d, lambda s: s.update(episodes=1e30)),
+    "no_hashes": lambda d, t: edit_state(d, lambda s: s.pop("files")),
+    "bad_samples_row": lambda d, t: write_bytes(
+        os.path.join(d, "run", "rewards", "samples.csv.gz"),
+        gzip.compress(b"epoch,source,d\n1,expert,0.5\nx,policy,1\n")),
+    "run_json_array": lambda d, t: write(os.path.join(d, "run", "run.json"), "[1]\n"),
     "row_without_success": lambda d, t: edit_state(d, lambda s: s["rows"][0].pop("test/success_rate")),
 }
 

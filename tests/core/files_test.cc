@@ -167,9 +167,10 @@ TEST(FilesTest, RemoveStaleStagingRemovesOnlyStagingOfDeadProcesses) {
   };
   // a user's names of the staging pattern without cfgail's tag are never staging
   const std::string untagged = ".x.tmp" + std::to_string(dead) + "_3";
-  const std::vector<std::string> entries = {staging("x", dead, 0), staging("x", getpid(), 1),
+  // (x first: its own staged write removes x's dead staging, as every staged write does)
+  const std::vector<std::string> entries = {"x", staging("x", dead, 0), staging("x", getpid(), 1),
                                             ".x.tmpfoo", untagged, untagged + ".0badc0de",
-                                            staging("y", dead, 0), "x"};
+                                            staging("y", dead, 0)};
   for (const std::string& name : entries) {
     WriteFileAtomic(dir / name, "entry");
   }
@@ -190,6 +191,25 @@ TEST(FilesTest, RemoveStaleStagingRemovesOnlyStagingOfDeadProcesses) {
   const fs::path long_target = dir / std::string(250, 'l');
   fs::create_directories(TempSibling(long_target));
   EXPECT_EQ(RemoveStaleStaging(long_target, StagingScope::kAll), 1);
+}
+
+TEST(FilesTest, EveryStagedWriteRemovesADeadWritersStagingOfItsTarget) {
+  const fs::path dir = FreshDir("dead_writer");
+  const pid_t dead = fork();
+  if (dead == 0) _exit(0);
+  waitpid(dead, nullptr, 0);
+  // a killed eval's staged eval_rewards.csv, a killed render's staged frames folder
+  WriteFileAtomic(StagingSibling(dir / "eval_rewards.csv", dead, 0), "half");
+  fs::create_directories(StagingSibling(dir / "frames", dead, 4));
+  WriteFileAtomic(dir / "eval_rewards.csv", "whole");
+  fs::create_directories(TempSibling(dir / "frames"));
+  std::vector<std::string> names = Names(dir);
+  EXPECT_EQ(names.size(), 2u);
+  EXPECT_EQ(std::count(names.begin(), names.end(), "eval_rewards.csv"), 1);
+  EXPECT_EQ(std::count(names.begin(), names.end(),
+                       StagingSibling(dir / "frames", dead, 4).filename().string()),
+            0);
+  fs::remove_all(dir);
 }
 
 TEST(FilesTest, ReplaceWithRefuseKeepsATargetThatAppeared) {

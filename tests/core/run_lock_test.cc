@@ -39,7 +39,8 @@ TEST(RunLockTest, SecondProcessIsRefusedUntilTheHolderDies) {
   {
     const RunLock lock(dir);
     EXPECT_EQ(ReadFile(dir / ".lock"), std::to_string(getpid()) + "\n");
-    ExpectError([&] { RunLock again(dir); }, {"in use"});
+    // a second lock in the holder's own process names that, not "another process"
+    ExpectError([&] { RunLock again(dir); }, {dir.string() + ": already open in this process"});
   }
   EXPECT_NO_THROW(RunLock after_release(dir));
   close(ready[0]);

@@ -184,7 +184,7 @@ class ModuleTest(unittest.TestCase):
                 obs, _, _, _, info = env.step(action)
             successes += info["is_success"]
         self.assertEqual(successes / 3, result["success_rate"])
-        with self.assertRaisesRegex(ValueError, "in use by another process"):
+        with self.assertRaisesRegex(ValueError, "already open in this process"):
             cfgail.load_policy(run)  # the run's lock is held while `policy` lives
         del policy
         with self.assertRaisesRegex(ValueError, "not a cfgail run"):

@@ -207,8 +207,9 @@ TEST(ResumeBlasCoreTest, AnotherCoreIsWarnedOfOnce) {
   EXPECT_NE(warning.find("OPENBLAS_CORETYPE=OtherCore"), std::string::npos) << warning;
   EXPECT_EQ(ReadJsonFile(dir / "run.json")["resumes"][0]["blas_core"], core);
   EXPECT_EQ(Trainer::Resume(dir)->RecordResume("on this core again"), "");
-  // a run.json without cores (an older run)
-  WriteJsonFile(dir / "run.json", Json{{"commit", "old"}, {"command", "old"}});
+  // a run.json without cores (an older run; its run id kept, as the checkpoint names it)
+  WriteJsonFile(dir / "run.json",
+                Json{{"run_id", run["run_id"]}, {"commit", "old"}, {"command", "old"}});
   EXPECT_EQ(Trainer::Resume(dir)->RecordResume("old run"), "");
 }
 

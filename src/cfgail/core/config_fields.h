@@ -1,7 +1,7 @@
 // Config structs declare their fields once: a static `Fields(self, visit)` member template calls
 // visit("key", self.field) for every field, and ConfigToJson / ConfigFromJson derive the JSON
 // form from it. Reading is strict: unknown keys, wrong types, fractional or out-of-range integers,
-// non-finite numbers and unknown enum names are Errors naming the key and the value. Enums are
+// non-finite numbers or numbers beyond float32's range, and unknown enum names are Errors naming the key and the value. Enums are
 // written by name (specialise EnumNames). Nested configs (types with Fields) nest as objects.
 //
 //   struct Example {
@@ -134,20 +134,18 @@ void FromJsonValue(const Json& j, const std::string& name, const std::string& pa
     out = j.get<bool>();
   } else if constexpr (std::is_integral_v<T>) {
     // integers only: 1.9 or 1e20 are not silently truncated or wrapped
-    const bool fits = j.is_number_unsigned()
-                          ? j.get<uint64_t>() <= static_cast<uint64_t>(std::numeric_limits<T>::max())
-                          : j.is_number_integer() &&
-                                j.get<int64_t>() >= static_cast<int64_t>(std::numeric_limits<T>::min()) &&
-                                (std::is_unsigned_v<T> ||
-                                 j.get<int64_t>() <= static_cast<int64_t>(std::numeric_limits<T>::max()));
-    if (!fits) {
+    if (!HoldsInteger<T>(j)) {
       Fail(where, "an integer in [" + std::to_string(std::numeric_limits<T>::min()) + ", " +
                       std::to_string(std::numeric_limits<T>::max()) + "]",
            j);
     }
-    out = j.is_number_unsigned() ? static_cast<T>(j.get<uint64_t>()) : static_cast<T>(j.get<int64_t>());
+    out = j.get<T>();
   } else if constexpr (std::is_floating_point_v<T>) {
-    if (!j.is_number() || !std::isfinite(j.get<double>())) Fail(where, "a finite number", j);
+    // the networks compute in float32: a value beyond its range would become inf there
+    if (!j.is_number() || !std::isfinite(j.get<double>()) ||
+        std::abs(j.get<double>()) > std::numeric_limits<float>::max()) {
+      Fail(where, "a finite number within float32's range (|x| <= 3.4e38)", j);
+    }
     out = j.get<T>();
   } else if constexpr (std::is_same_v<T, std::string>) {
     if (!j.is_string()) Fail(where, "a string", j);

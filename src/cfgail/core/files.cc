@@ -156,6 +156,8 @@ fs::path StagingSibling(const fs::path& path, pid_t pid, int n) {
 
 fs::path TempSibling(const fs::path& path) {
   static std::atomic<int> counter{0};
+  // one clean-up rule for every staged write: a dead process's staging of this target goes
+  RemoveStaleStaging(path, StagingScope::kDeadProcesses);
   return StagingSibling(path, getpid(), counter++);
 }
 

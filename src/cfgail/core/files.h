@@ -33,7 +33,9 @@ void SyncPath(const std::filesystem::path& path);
 
 // A staging sibling of `path`, `.<name>.tmp<pid>_<n>.<tag>` in the same folder (unique per
 // process and call); names too long for NAME_MAX are shortened and given a hash. The tag (8 hex
-// of a hash of the rest) marks the name as cfgail's: clean-up removes nothing without it.
+// of a hash of the rest) marks the name as cfgail's: clean-up removes nothing without it. First
+// removes the staging siblings of `path` that dead processes left (killed mid-write), so that
+// every staged write cleans up after its predecessors.
 std::filesystem::path TempSibling(const std::filesystem::path& path);
 // The staging sibling of `path` that process `pid` names in its call `n` of TempSibling.
 std::filesystem::path StagingSibling(const std::filesystem::path& path, pid_t pid, int n);

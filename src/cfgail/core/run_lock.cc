@@ -38,6 +38,10 @@ RunLock::RunLock(const std::filesystem::path& dir) {
     if (error != EWOULDBLOCK) fail("cannot lock", error);
     const std::string holder = HolderPid(fd_);
     close(fd_);
+    if (holder == std::to_string(getpid())) {
+      throw Error(dir.string() + ": already open in this process (one run is opened once at a "
+                  "time, e.g. one load_policy: let the first go before opening it again)");
+    }
     throw Error(dir.string() + ": in use by another process (pid " + holder + ")");
   }
   // ours: record the PID

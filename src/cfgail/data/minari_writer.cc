@@ -97,8 +97,8 @@ void WriteDataset(const fs::path& dir, const DatasetInfo& info,
   const Metadata metadata{info, static_cast<int64_t>(episodes.size()), total_steps,
                           Sha256Hex(bytes), true};
 
-  // stage next to the target folder so the final exchange stays on one file system
-  RemoveStaleStaging(target);
+  // stage next to the target folder so the final exchange stays on one file system (a dead
+  // writer's staging goes as TempSibling names ours)
   std::error_code missing;
   const bool target_existed = fs::exists(target, missing);
   const fs::path staged = TempSibling(target);

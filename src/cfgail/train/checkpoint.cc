@@ -55,10 +55,13 @@ fs::path PartOf(const fs::path& checkpoint, int rank) {
   return rank == 0 ? checkpoint : checkpoint / PartName(rank);
 }
 
-// every file of rank `rank`'s part that state.json names has its hash (checkpoints from before
-// hashes name none)
+// every file of rank `rank`'s part that state.json names has its hash; a state.json naming none
+// is damaged, not unchecked
 void CheckFileHashes(const Json& state, const fs::path& dir, int rank, const std::string& where) {
-  if (!state.contains("files")) return;
+  if (!state.contains("files") || !state["files"].is_object() || state["files"].empty()) {
+    throw Error(where + ": names no file hashes ('files'): expected the SHA-256 of every "
+                "checkpoint file");
+  }
   const Json files = JsonGet<Json>(state, "files", where);
   const std::string prefix = rank == 0 ? "" : PartName(rank) + "/";
   for (const auto& [name, hash] : files.items()) {
@@ -102,6 +105,9 @@ void SetRankState(RunState& run, const Json& state, const std::string& where) {
   run.episodes = JsonGet<long>(state, "episodes", where);
   run.env_steps = JsonGet<long>(state, "env_steps", where);
   run.wall_s = JsonGet<double>(state, "wall_s", where);
+  if (run.episodes < 0 || run.env_steps < 0 || run.wall_s < 0) {
+    throw Error(where + ": 'episodes', 'env_steps' and 'wall_s' must not be negative");
+  }
   // checkpoints from before this key were all written after the pretraining
   run.scm_pretrained = state.value("scm_pretrained", true);
   run.explore_rng.SetState(JsonGet<std::string>(state, "explore_rng", where));
@@ -135,6 +141,7 @@ void WriteState(const RunState& run, const fs::path& stage) {
   for (const Metrics& r : run.rows) rows.push_back(r);
   state["rows"] = rows;
   if (SizeOf(run.world) > 1) state["ranks"] = SizeOf(run.world);
+  if (!run.run_id.empty()) state["run_id"] = run.run_id;
   state["files"] = FileHashes(stage);
   WriteJsonFile(stage / "state.json", state);
 }
@@ -208,6 +215,12 @@ void LoadCheckpoint(RunState& run, const fs::path& run_dir, int ranks) {
   if (written != ranks) {
     throw Error(where + ": a checkpoint of " + std::to_string(written) + " ranks, expected " +
                 std::to_string(ranks) + " (config.json \"ranks\")");
+  }
+  // rank 0: the checkpoint is this run's (runs from before run ids carry none on either side)
+  const std::string written_for = state.value("run_id", "");
+  if (run.rank == 0 && written_for != run.run_id) {
+    throw Error(where + ": the checkpoint of another run (run id '" + written_for +
+                "', this run's run.json says '" + run.run_id + "')");
   }
   // this rank's part: its files checked against the hashes, its counters and RNG states
   const fs::path part = PartOf(dir, run.rank);

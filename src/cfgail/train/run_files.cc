@@ -1,10 +1,12 @@
 #include "cfgail/train/run_files.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <iomanip>
 #include <limits>
 #include <sstream>
 
+#include "cfgail/core/error.h"
 #include "cfgail/core/files.h"
 #include "cfgail/core/gzip.h"
 #include "cfgail/env/goal_env.h"
@@ -28,6 +30,52 @@ void WriteCsv(const std::filesystem::path& path, const std::vector<std::string>&
   WriteFileAtomic(path, out.str());
 }
 
+namespace {
+
+// the epoch of row `n` of samples.csv.gz, "<epoch>,<source>,<d>" with epoch >= 1, a known source
+// and a number d; an Error naming the file and the row otherwise
+int SampleEpoch(const std::string& line, const std::filesystem::path& path, int n) {
+  std::istringstream fields(line);
+  std::string epoch, source, d, rest;
+  std::getline(fields, epoch, ',');
+  std::getline(fields, source, ',');
+  std::getline(fields, d, ',');
+  const bool more = static_cast<bool>(std::getline(fields, rest));
+  const bool known = source == "expert" || source == "policy" || source == "counterfactual";
+  char* end = nullptr;
+  const long e = std::strtol(epoch.c_str(), &end, 10);
+  const bool whole = !epoch.empty() && *end == '\0' && e >= 1 && e <= 1000000;
+  std::strtod(d.c_str(), &end);
+  if (!whole || !known || d.empty() || *end != '\0' || more) {
+    throw Error(path.string() + ": row " + std::to_string(n) + " is '" + line.substr(0, 80) +
+                "': expected epoch,source,d (an epoch from 1, expert/policy/counterfactual, a "
+                "number)");
+  }
+  return static_cast<int>(e);
+}
+
+// the rows of samples.csv.gz, each checked, and their header
+std::vector<std::string> SampleRows(const std::filesystem::path& path) {
+  std::istringstream text(Gunzip(ReadFile(path), path.string()));
+  std::string line;
+  std::getline(text, line);
+  if (line != "epoch,source,d") {
+    throw Error(path.string() + ": header '" + line.substr(0, 80) + "', expected 'epoch,source,d'");
+  }
+  std::vector<std::string> rows;
+  while (std::getline(text, line)) {
+    SampleEpoch(line, path, static_cast<int>(rows.size()) + 1);
+    rows.push_back(line);
+  }
+  return rows;
+}
+
+}  // namespace
+
+void CheckRewardSamples(const std::filesystem::path& path) {
+  if (std::filesystem::exists(path)) SampleRows(path);
+}
+
 void AppendRewardSamples(const std::filesystem::path& path, int epoch,
                          const RewardSamples& samples) {
   // the rows of earlier epochs (a resumed run redoes the epochs after its checkpoint)
@@ -43,10 +91,7 @@ void AppendRewardSamples(const std::filesystem::path& path, int epoch,
       while (std::getline(rows, line)) text += std::to_string(k) + "," + line + "\n";
     }
   } else {
-    std::istringstream old(Gunzip(ReadFile(path), path.string()));
-    std::string line;
-    std::getline(old, line);  // header
-    while (std::getline(old, line)) {
+    for (const std::string& line : SampleRows(path)) {
       if (std::stoi(line.substr(0, line.find(','))) < epoch) text += line + "\n";
     }
   }

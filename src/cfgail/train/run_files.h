@@ -18,6 +18,10 @@ namespace cfgail::train {
 void WriteCsv(const std::filesystem::path& path, const std::vector<std::string>& columns,
               const std::vector<Metrics>& rows);
 
+// Checks every row of an existing samples.csv.gz (as AppendRewardSamples reads them): throws Error
+// naming the file and the first bad row.
+void CheckRewardSamples(const std::filesystem::path& path);
+
 // rewards/samples.csv.gz: epoch, source (expert | policy | counterfactual), d. Adds epoch
 // `epoch`'s samples after the rows of the epochs before it (rows of this or later epochs, left by
 // an interrupted run, are dropped first). A run begun by an older binary has no samples.csv.gz

@@ -59,6 +59,9 @@ struct RunState {
   long episodes = 0, env_steps = 0;
   double wall_s = 0.0;
   std::vector<Metrics> rows;  // progress.csv, one per epoch
+  // names the run in run.json and in its checkpoint, so that no other run's checkpoint resumes
+  // here (empty in runs from before run ids, and on ranks > 0)
+  std::string run_id;
 };
 
 }  // namespace cfgail::train

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <random>
 #include <sstream>
 #include <vector>
 
@@ -80,6 +81,25 @@ void RemoveWhatAStartWrites(const fs::path& run_dir) {
   std::error_code ignored;
   for (const char* name : kStartEntries) fs::remove_all(run_dir / name, ignored);
   RemoveStaleStagingIn(run_dir, StagingScope::kAll);
+}
+
+// 16 hex digits from the OS's entropy (never from the run's seeded RNGs)
+std::string NewRunId() {
+  std::random_device entropy;
+  char text[17];
+  std::snprintf(text, sizeof(text), "%08x%08x", entropy(), entropy());
+  return text;
+}
+
+// the run id of run.json ("" for runs from before ids, or without run.json); a run.json that is
+// not a JSON object is an error
+std::string ReadRunId(const fs::path& path) {
+  if (!fs::exists(path)) return "";
+  const Json run = ReadJsonFile(path);
+  if (!run.is_object()) throw Error(path.string() + ": expected a JSON object");
+  const Json id = run.value("run_id", Json(""));
+  if (!id.is_string()) throw Error(path.string() + ": 'run_id' must be a string");
+  return id.get<std::string>();
 }
 
 // whether `lock` is a run lock as RunLock writes it: empty (being created) or "<pid>\n"
@@ -314,6 +334,7 @@ std::unique_ptr<Trainer> Trainer::Create(const TrainConfig& config_in, const fs:
     WriteFileAtomic(marker, "a cfgail run being started (no config.json yet)\n");
     ours = true;
     impl = std::make_unique<Impl>(config, run_dir, std::move(lock), world);
+    impl->run_id = NewRunId();
     fs::create_directories(run_dir / "rewards");
     if (impl->config.UsesDemos()) {
       impl->PrepareDemos();
@@ -323,7 +344,8 @@ std::unique_ptr<Trainer> Trainer::Create(const TrainConfig& config_in, const fs:
     // --resume can open
     SaveCheckpoint(*impl, run_dir);
     impl->WriteProgress();  // the header alone: no epoch yet
-    WriteJsonFile(run_dir / "run.json", Json{{"commit", BuildCommit()},
+    WriteJsonFile(run_dir / "run.json", Json{{"run_id", impl->run_id},
+                                             {"commit", BuildCommit()},
                                              {"command", command},
                                              {"blas_core", nn::BlasCore()},
                                              {"bf16_products", nn::Bf16ProductPath().text}});
@@ -370,6 +392,11 @@ std::unique_ptr<Trainer> Trainer::Load(const fs::path& run_dir, int epochs, Coll
   }
   if (epochs > 0) config.epochs = std::max(config.epochs, epochs);
   auto impl = std::make_unique<Impl>(config, run_dir, std::move(lock), world);
+  // everything read and checked before anything is written
+  if (impl->rank == 0) {
+    impl->run_id = ReadRunId(run_dir / "run.json");
+    if (to_train) CheckRewardSamples(run_dir / "rewards" / "samples.csv.gz");
+  }
   if (config.UsesDemos()) {
     impl->demos = data::ReadDataset(impl->DemosDir(), config.env).episodes;
     impl->LoadExpertBuffer(false);
@@ -388,7 +415,7 @@ std::string Trainer::RecordResume(const std::string& command) {
   // run.json keeps the first call's commit, command and BLAS core; each resume appends its own
   if (impl_->rank != 0) return "";
   const fs::path path = impl_->run_dir / "run.json";
-  Json run = fs::exists(path) ? ReadJsonFile(path) : Json::object();
+  Json run = fs::exists(path) ? ReadJsonFile(path) : Json::object();  // an object, as Load checked
   // the core the run last trained on: the last resume's, else the first call's (none in runs
   // from before run.json recorded it)
   const bool resumed = run.contains("resumes") && !run["resumes"].empty();
