@@ -9,9 +9,16 @@
 #include <string>
 
 #include "cfgail/core/error.h"
+#include "cfgail/core/files.h"
 
 namespace cfgail {
 namespace {
+
+// whether `text` is a lock file's PID line, "<digits>\n"
+bool IsPidLine(const std::string& text) {
+  return text.size() > 1 && text.size() < 16 && text.back() == '\n' &&
+         text.find_first_not_of("0123456789") == text.size() - 1;
+}
 
 // the PID the holder wrote, or "unknown" while it has not written it yet
 std::string HolderPid(int fd) {
@@ -23,6 +30,11 @@ std::string HolderPid(int fd) {
 }
 
 }  // namespace
+
+bool IsRunLockFile(const std::filesystem::path& lock) {
+  const std::string text = ReadFile(lock);
+  return text.empty() || IsPidLine(text);
+}
 
 RunLock::RunLock(const std::filesystem::path& dir) {
   const std::filesystem::path path = dir / ".lock";

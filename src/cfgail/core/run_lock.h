@@ -8,10 +8,14 @@
 
 namespace cfgail {
 
+// Whether `lock` reads as a run lock file: empty (being created) or the PID RunLock writes.
+bool IsRunLockFile(const std::filesystem::path& lock);
+
 class RunLock {
  public:
   // Locks `dir`, which must exist. Throws Error "<dir>: in use by another process (pid N)" when
-  // another process holds it, or naming the path and the OS reason when the lock file fails.
+  // another process holds it ("already open in this process" when this one does), or naming the
+  // path and the OS reason when the lock file fails.
   explicit RunLock(const std::filesystem::path& dir);
   ~RunLock();
   RunLock(const RunLock&) = delete;

@@ -5,6 +5,7 @@
 #include <iomanip>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 #include "cfgail/core/error.h"
 #include "cfgail/core/files.h"
@@ -54,18 +55,17 @@ int SampleEpoch(const std::string& line, const std::filesystem::path& path, int 
   return static_cast<int>(e);
 }
 
-// the rows of samples.csv.gz, each checked, and their header
-std::vector<std::string> SampleRows(const std::filesystem::path& path) {
+// the rows of samples.csv.gz after its header, each checked, with their epochs
+std::vector<std::pair<int, std::string>> SampleRows(const std::filesystem::path& path) {
   std::istringstream text(Gunzip(ReadFile(path), path.string()));
   std::string line;
   std::getline(text, line);
   if (line != "epoch,source,d") {
     throw Error(path.string() + ": header '" + line.substr(0, 80) + "', expected 'epoch,source,d'");
   }
-  std::vector<std::string> rows;
+  std::vector<std::pair<int, std::string>> rows;
   while (std::getline(text, line)) {
-    SampleEpoch(line, path, static_cast<int>(rows.size()) + 1);
-    rows.push_back(line);
+    rows.emplace_back(SampleEpoch(line, path, static_cast<int>(rows.size()) + 1), line);
   }
   return rows;
 }
@@ -91,8 +91,8 @@ void AppendRewardSamples(const std::filesystem::path& path, int epoch,
       while (std::getline(rows, line)) text += std::to_string(k) + "," + line + "\n";
     }
   } else {
-    for (const std::string& line : SampleRows(path)) {
-      if (std::stoi(line.substr(0, line.find(','))) < epoch) text += line + "\n";
+    for (const auto& [row_epoch, line] : SampleRows(path)) {
+      if (row_epoch < epoch) text += line + "\n";
     }
   }
   // this epoch's samples, in the order expert, policy, counterfactual

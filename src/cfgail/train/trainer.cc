@@ -102,14 +102,6 @@ std::string ReadRunId(const fs::path& path) {
   return id.get<std::string>();
 }
 
-// whether `lock` is a run lock as RunLock writes it: empty (being created) or "<pid>\n"
-bool IsRunLockFile(const fs::path& lock) {
-  const std::string text = ReadFile(lock);
-  return text.empty() || (text.size() < 16 && text.back() == '\n' &&
-                          text.find_first_not_of("0123456789") == text.size() - 1 &&
-                          text.size() > 1);
-}
-
 }  // namespace
 
 const std::vector<std::string>& ProgressColumns() {
