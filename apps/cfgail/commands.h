@@ -3,6 +3,8 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <charconv>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -19,6 +21,22 @@ void AddEvalCommand(CLI::App& app);
 void AddRefitCommand(CLI::App& app);
 void AddBenchCommand(CLI::App& app);
 void AddRenderCommand(CLI::App& app);
+
+// A --seed: a decimal integer from 0 to 2^64 - 1 (CLI11 alone would store a larger one as
+// 2^64 - 1 while run.json records the typed text).
+inline CLI::Validator SeedRange() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        uint64_t value = 0;
+        const char* end = text.data() + text.size();
+        const auto [stop, error] = std::from_chars(text.data(), end, value);
+        if (text.empty() || error != std::errc() || stop != end) {
+          return "expected an integer from 0 to 18446744073709551615, got " + text;
+        }
+        return "";
+      },
+      "UINT64", "SEED");
+}
 
 // Videos (render_command.cc), shared by `cfgail render` and `cfgail demos --video`.
 // The episodes as viz/ replays them; d[i] (may be absent) is D along episodes[i].

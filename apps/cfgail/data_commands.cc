@@ -42,7 +42,7 @@ void AddDemosCommand(CLI::App& app) {
   cmd->add_option("--episodes", *episodes, "Number of episodes to record (> 0)")
       ->capture_default_str();
   cmd->add_option("--seed", *seed, "Seed; episode i resets with a seed split from it")
-      ->check(CLI::NonNegativeNumber)
+      ->check(SeedRange())
       ->capture_default_str();
   cmd->add_option("--out", *out, "Dataset folder to write (<out>/data/main_data.hdf5)")->required();
   cmd->add_flag("--json", *json, "Print one JSON object (episodes, steps, success_rate) on stdout");
@@ -71,18 +71,25 @@ void AddDemosCommand(CLI::App& app) {
           progress.Update(done, "success " + std::to_string(successes) + "/" + std::to_string(done));
         });
     progress.Finish();
-    data::WriteDataset(*out, demos.info, demos.episodes, overwrite);
-    const data::DatasetSummary summary = data::Summarise(data::ReadDataset(*out, *env_name));
-    if (!*json) std::printf("wrote %s\n", out->c_str());
-    PrintSummary(summary, *json);
-    // the recorded episodes replayed and rendered (no summary line with --json)
+    // the recorded episodes replayed and rendered first: a video that fails (GL, the encoder, a
+    // full disk) leaves no dataset behind, and a dataset that fails takes the video back
+    viz::VideoSummary shown;
     if (render) {
       env::FetchEnv fetch(env::FetchTaskByName(*env_name));
       video->title = *env_name + "  expert demos";
-      const viz::VideoSummary shown =
-          viz::RenderEpisodes(fetch, ShownEpisodes(demos.episodes), *video);
-      if (!*json) PrintVideoSummary(*video, shown, demos.episodes);
+      shown = viz::RenderEpisodes(fetch, ShownEpisodes(demos.episodes), *video);
     }
+    try {
+      data::WriteDataset(*out, demos.info, demos.episodes, overwrite);
+    } catch (...) {
+      if (render) viz::RemoveRendered(*video, shown);
+      throw;
+    }
+    const data::DatasetSummary summary = data::Summarise(data::ReadDataset(*out, *env_name));
+    if (!*json) std::printf("wrote %s\n", out->c_str());
+    PrintSummary(summary, *json);
+    // no video summary with --json
+    if (render && !*json) PrintVideoSummary(*video, shown, demos.episodes);
   });
 }
 

@@ -82,7 +82,7 @@ void AddRenderCommand(CLI::App& app) {
   cmd->add_option("dir", *dir, "Run directory (holding config.json and checkpoint/)")->required();
   cmd->add_option("--episodes", *episodes, "Episodes to play (> 0)")->capture_default_str();
   cmd->add_option("--seed", *seed, "Seed of the episodes (eval's default: the same episodes)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(SeedRange())
       ->capture_default_str();
   cmd->add_option("--out", options->video, "MP4 to write (default DIR/render.mp4 unless --frames)");
   cmd->add_flag("--force", options->force,

@@ -76,7 +76,7 @@ void AddTrainCommand(CLI::App& app, const std::string& command_line) {
   cmd->add_option("--epochs", args->epochs,
                   "Epochs of 50 cycles (default 50); with --resume, extends a run to this many");
   cmd->add_option("--seed", args->seed, "The one seed of every RNG (env, exploration, torch)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(SeedRange());
   cmd->add_option("--threads", args->threads, "LibTorch threads (default 1)");
   cmd->add_option("--run", args->run, "Run directory (default runs/<env>-<method>-s<seed>)");
   cmd->add_option("--demos", args->demos,
@@ -155,7 +155,7 @@ void AddEvalCommand(CLI::App& app) {
   cmd->add_option("dir", *dir, "Run directory")->required();
   cmd->add_option("--episodes", *episodes, "Test episodes (> 0)")->capture_default_str();
   cmd->add_option("--seed", *seed, "Seed of the test episodes")
-      ->check(CLI::NonNegativeNumber)
+      ->check(SeedRange())
       ->capture_default_str();
   cmd->add_flag("--json", *json, "Print the result as one JSON object");
   cmd->add_flag("--rewards", *rewards,
@@ -208,7 +208,7 @@ void AddRefitCommand(CLI::App& app) {
                   "Their seed (eval's default: the same goals as eval_goal_probe.csv)")
       ->capture_default_str();
   cmd->add_option("--seed", options->seed, "Seed of D's initialisation, sampling and counterfactuals")
-      ->check(CLI::NonNegativeNumber)
+      ->check(SeedRange())
       ->capture_default_str();
   cmd->callback([=] {
     const Json r = train::RefitRun(*dir, *out, *options);

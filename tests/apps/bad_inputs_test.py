@@ -5,7 +5,7 @@
   - no file or folder left that was not there before, and every file that was there
     byte-identical (SHA-256) afterwards.
 
-usage: bad_inputs_test.py CFGAIL_BINARY
+usage: bad_inputs_test.py CFGAIL_BINARY [PATTERN]   (PATTERN: only the rows whose name it matches)
 
 To add rows (train, eval, bench, ...), append to ROWS; a row needing a new fixture adds it to
 FIXTURES. Row keys:
@@ -130,6 +130,11 @@ ROWS = [
          args="train --run {dir}/r --set discriminator.reward_clip=1e300",
          stderr=r"'discriminator.reward_clip' must be a finite number within float32's range"),
     dict(name="train negative seed", args="train --run {dir}/r --seed -1", stderr=r"--seed"),
+    dict(name="train a seed beyond 64 bits", args="train --run {dir}/r --seed 18446744073709551616",
+         stderr=r"--seed: expected an integer from 0 to 18446744073709551615, "
+                r"got 18446744073709551616"),
+    dict(name="demos a seed beyond 64 bits", args=DEMOS + " {dir}/out --seed 99999999999999999999",
+         stderr=r"--seed: expected an integer from 0 to 18446744073709551615"),
     dict(name="train a thousand threads", args="train --run {dir}/r --threads 1000",
          stderr=r"'threads' must be an integer in \[1, 256\], got 1000"),
     dict(name="train zero demos", args="train --run {dir}/r --num-demos 0",
@@ -211,6 +216,14 @@ ROWS = [
          setup=["run", "foreign_data"], stderr=r"out: expected an empty or absent folder"),
     dict(name="demos video to an avi", args=DEMOS + " {dir}/d --video {dir}/v.avi",
          stderr=r"v.avi: expected a video path ending in .mp4"),
+    # a video that fails leaves no dataset (a rerun is not refused), and errors name the user's
+    # paths, not the staging names
+    dict(name="demos --frames on a full disk", args=DEMOS + " {dir}/out --frames {dir}/frames",
+         tmpfs=True, stderr=r"^cfgail: error: \S+/frames/frame_\d+\.png: write failed \(No space"),
+    dict(name="demos --video, then a full disk for the dataset",
+         args="demos --env FetchReach --episodes 40 --out {dir}/out --video {dir}/v.mp4 "
+              "--width 16 --height 16",
+         tmpfs=True, stderr=r"out/data/main_data.hdf5: write failed \(No space left on device\)"),
     dict(name="bench nan seconds", args="bench env --seconds nan",
          stderr=r"--seconds must be in \(0, 3600\]"),
     dict(name="inspect dims of another task", args="inspect {dir}/dataset --env FetchPush",
@@ -424,16 +437,17 @@ def make_template(binary, root):
 
 
 def main():
-    if len(sys.argv) != 2:
+    if len(sys.argv) not in (2, 3):
         sys.exit(__doc__)
     binary = os.path.abspath(sys.argv[1])
     names = [row["name"] for row in ROWS]
     assert len(names) == len(set(names)), "row names must be unique"
+    rows = [r for r in ROWS if len(sys.argv) == 2 or re.search(sys.argv[2], r["name"])]
     failed = 0
     with tempfile.TemporaryDirectory(prefix="cfgail_bad_inputs_") as root:
         template = make_template(binary, root)
         tmpfs = can_mount_tmpfs(os.path.join(root, "probe"))
-        for i, row in enumerate(ROWS):
+        for i, row in enumerate(rows):
             folder = os.path.join(root, f"row{i}")
             os.makedirs(folder)
             if row.get("tmpfs"):
@@ -451,7 +465,7 @@ def main():
             for problem in problems:
                 print(f"        {problem}")
             failed += bool(problems)
-    print(f"bad_inputs_test: {len(ROWS) - failed} of {len(ROWS)} rows passed")
+    print(f"bad_inputs_test: {len(rows) - failed} of {len(rows)} rows passed")
     sys.exit(1 if failed else 0)
 
 

@@ -51,6 +51,28 @@ TEST(FilesTest, FullDiskIsAnErrorAndLeavesNoTempFile) {
   EXPECT_EQ(ReadFile(disk.dir() / "kept"), "old");
 }
 
+// a library's write to the staging name fails: the error names the user's path, not the staging
+TEST(FilesTest, ErrorsWhileStagingNameTheTarget) {
+  const fs::path dir = FreshDir("staging_names");
+  const fs::path target = dir / "video.mp4";
+  ExpectError(
+      [&] {
+        WriteFileAtomicWith(target, [](const fs::path& temp) {
+          throw Error(temp.string() + ": write failed (No space left on device)");
+        });
+      },
+      {target.string() + ": write failed (No space left on device)"});
+  ExpectError(
+      [&] {
+        // a filesystem_error naming the staging file
+        WriteFileAtomicWith(target, [](const fs::path& temp) { (void)fs::file_size(temp); });
+      },
+      {"[" + target.string() + "]", "No such file"});
+  EXPECT_TRUE(fs::is_empty(dir));
+  EXPECT_EQ(NamedAt("a/.x.tmp1_0.ab/f: b, a/.x.tmp1_0.ab again", "a/.x.tmp1_0.ab", "a/x"),
+            "a/x/f: b, a/x again");
+}
+
 TEST(FilesTest, LongNamesFitTheirTempSiblings) {
   const fs::path dir = FreshDir("long_name");
   const std::string name(243, 'n');

@@ -113,7 +113,7 @@ void ExchangeInto(const fs::path& staged, const fs::path& target) {
       ThrowOs(target, "cannot replace atomically, the file system lacks renameat2 RENAME_EXCHANGE",
               error);
     }
-    ThrowOs(target, "cannot replace with " + staged.string(), error);
+    ThrowOs(target, "cannot replace with its new copy", error);
   }
   SyncPath(FolderOf(target));
   std::error_code ignored;
@@ -170,6 +170,27 @@ void SyncPath(const fs::path& path) {
   if (result != 0) ThrowOs(path, "fsync failed", error);
 }
 
+std::string NamedAt(std::string text, const fs::path& staged, const fs::path& target) {
+  const std::string from = staged.string(), to = target.string();
+  for (size_t at = text.find(from); !from.empty() && at != std::string::npos;
+       at = text.find(from, at + to.size())) {
+    text.replace(at, from.size(), to);
+  }
+  return text;
+}
+
+void RethrowAt(const fs::path& staged, const fs::path& target) {
+  try {
+    throw;
+  } catch (const Error& e) {
+    throw Error(NamedAt(e.what(), staged, target));
+  } catch (const fs::filesystem_error& e) {
+    const std::string text = e.what();
+    if (text.find(staged.string()) == std::string::npos) throw;
+    throw Error(NamedAt(text, staged, target));
+  }
+}
+
 void WriteFileAtomicWith(const fs::path& path, const std::function<void(const fs::path&)>& write) {
   CreateParent(path);
   const fs::path temp = TempSibling(path);
@@ -181,7 +202,7 @@ void WriteFileAtomicWith(const fs::path& path, const std::function<void(const fs
   } catch (...) {
     std::error_code ignored;
     fs::remove(temp, ignored);
-    throw;
+    RethrowAt(temp, path);
   }
   SyncPath(FolderOf(path));
 }

@@ -21,6 +21,15 @@ void WriteFileAtomic(const std::filesystem::path& path, const std::string& conte
 void WriteFileAtomicWith(const std::filesystem::path& path,
                          const std::function<void(const std::filesystem::path& temp)>& write);
 
+// `text` with every mention of `staged` (or of a path below it) named at `target` instead.
+std::string NamedAt(std::string text, const std::filesystem::path& staged,
+                    const std::filesystem::path& target);
+// Rethrows the exception being handled (call it in a catch block); an Error or filesystem_error
+// that names `staged` becomes an Error naming `target`: an error while writing a staging name
+// speaks of the user's path. Any other exception goes on unchanged.
+[[noreturn]] void RethrowAt(const std::filesystem::path& staged,
+                            const std::filesystem::path& target);
+
 // Reads a whole file; throws Error naming the path when it is missing or unreadable.
 std::string ReadFile(const std::filesystem::path& path);
 

@@ -115,12 +115,9 @@ void WriteDataset(const fs::path& dir, const DatasetInfo& info,
   } catch (const fs::filesystem_error& e) {
     clean_up();
     throw Error(target.string() + ": cannot write dataset (" + e.code().message() + ")");
-  } catch (const Error& e) {
+  } catch (const Error&) {
     clean_up();
-    std::string message = e.what();
-    const size_t at = message.find(staged.string());
-    if (at != std::string::npos) message.replace(at, staged.string().size(), target.string());
-    throw Error(message);
+    RethrowAt(staged, target);
   } catch (...) {
     clean_up();
     throw;

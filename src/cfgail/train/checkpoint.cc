@@ -175,7 +175,7 @@ void SaveCheckpointOfRanks(const RunState& run, const fs::path& target, const fs
       WriteState(run, stage);
       ReplaceWith(stage, target);
     } catch (const std::exception& e) {
-      outcome = e.what();
+      outcome = NamedAt(e.what(), stage, target);
       std::error_code ignored;
       fs::remove_all(stage, ignored);
     }
@@ -203,7 +203,7 @@ void SaveCheckpoint(const RunState& run, const fs::path& run_dir) {
   } catch (...) {
     std::error_code ignored;
     fs::remove_all(stage, ignored);
-    throw;
+    RethrowAt(stage, target);
   }
 }
 

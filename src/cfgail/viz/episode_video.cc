@@ -40,6 +40,13 @@ Caption FrameCaption(const std::string& title, int index, int count, int t, int 
   return c;
 }
 
+// the name of frame `n` in a frames folder
+std::string FrameName(int n) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "frame_%05d.png", n);
+  return name;
+}
+
 // the frames folder: staged beside it, promoted in one rename when complete
 class FramesFolder {
  public:
@@ -51,14 +58,21 @@ class FramesFolder {
     std::error_code ignored;
     if (!promoted_) fs::remove_all(staged_, ignored);
   }
+  // errors name the frames at the folder the user gave
   void Write(int n, const Frame& frame) {
-    char name[32];
-    std::snprintf(name, sizeof(name), "frame_%05d.png", n);
-    WritePng(staged_ / name, frame);
+    try {
+      WritePng(staged_ / FrameName(n), frame);
+    } catch (...) {
+      RethrowAt(staged_, target_);
+    }
   }
   void Promote() {
-    SyncPath(staged_);
-    ReplaceWith(staged_, target_);
+    try {
+      SyncPath(staged_);
+      ReplaceWith(staged_, target_);
+    } catch (...) {
+      RethrowAt(staged_, target_);
+    }
     promoted_ = true;
   }
 
@@ -164,6 +178,14 @@ VideoSummary RenderEpisodes(env::FetchEnv& env, const std::vector<ShownEpisode>&
   }
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
+}
+
+void RemoveRendered(const VideoOptions& options, const VideoSummary& summary) {
+  std::error_code ignored;
+  if (!options.video.empty()) fs::remove(options.video, ignored);
+  if (options.frames.empty()) return;
+  for (int n = 0; n < summary.frames; ++n) fs::remove(options.frames / FrameName(n), ignored);
+  fs::remove(options.frames, ignored);  // only while empty: a file another wrote there stays
 }
 
 }  // namespace cfgail::viz

@@ -54,4 +54,9 @@ void CheckVideoOptions(const VideoOptions& options);
 VideoSummary RenderEpisodes(env::FetchEnv& env, const std::vector<ShownEpisode>& episodes,
                             const VideoOptions& options);
 
+// Removes what RenderEpisodes wrote for `options` (summary.frames frames): the video, and the
+// frames folder's PNGs, then the folder once empty (a command whose next output fails takes its
+// video back, so that a rerun is not refused).
+void RemoveRendered(const VideoOptions& options, const VideoSummary& summary);
+
 }  // namespace cfgail::viz
