@@ -22,7 +22,7 @@ PyPolicy Load(const std::string& run_dir) {
   PyPolicy p;
   {
     py::gil_scoped_release free;
-    p.run = train::Trainer::Open(run_dir);
+    p.run = train::Trainer::Open(run_dir, LockMode::kRead);
   }
   const std::unique_ptr<env::GoalEnv> env = env::MakeEnv(p.run->Config().env);
   p.obs_dim = env->ObsDim();

@@ -99,7 +99,7 @@ void AddRenderCommand(CLI::App& app) {
     viz::CheckVideoOptions(*options);
     RequireOutsideCheckpoint(*dir, {options->video, options->frames});
     // the policy's test episodes and D along them
-    std::unique_ptr<train::Trainer> trainer = train::Trainer::Open(*dir);
+    std::unique_ptr<train::Trainer> trainer = train::Trainer::Open(*dir, LockMode::kRead);
     const train::TrainConfig& config = trainer->Config();
     const std::vector<data::Episode> tests = trainer->TestEpisodes(*episodes, *seed);
     std::vector<std::vector<float>> d;

@@ -184,11 +184,34 @@ class ModuleTest(unittest.TestCase):
                 obs, _, _, _, info = env.step(action)
             successes += info["is_success"]
         self.assertEqual(successes / 3, result["success_rate"])
-        with self.assertRaisesRegex(ValueError, "already open in this process"):
-            cfgail.load_policy(run)  # the run's lock is held while `policy` lives
-        del policy
+        # readers share the run: a second policy of it acts alike; a writer (eval) waits for both
+        obs, _ = env.reset(seed=7)
+        second = cfgail.load_policy(run)
+        np.testing.assert_array_equal(second.act(obs), policy.act(obs))
+        with self.assertRaisesRegex(AssertionError, "in use by another process"):
+            run_cli("eval", run, "--episodes", "1")
+        del policy, second
         with self.assertRaisesRegex(ValueError, "not a cfgail run"):
             cfgail.load_policy(self.tmp)
+
+    def test_policy_of_a_run_on_read_only_storage(self):
+        # a read-only bind mount of a copy of the run (root only), without its .lock file too
+        copy, mounted = os.path.join(self.tmp, "ro_copy"), os.path.join(self.tmp, "ro_mounted")
+        shutil.copytree(self.run_dir, copy, ignore=shutil.ignore_patterns(".lock"))
+        os.makedirs(mounted)
+        made = subprocess.run(f"mount --bind {copy} {mounted} && mount -o remount,bind,ro {mounted}",
+                              shell=True, capture_output=True)
+        if made.returncode != 0:
+            subprocess.run(["umount", mounted], capture_output=True)
+            self.skipTest("cannot make a read-only bind mount here (needs root)")
+        try:
+            policy = cfgail.load_policy(mounted)
+            obs, _ = cfgail.make("FetchReach").reset(seed=3)
+            self.assertEqual(policy.act(obs).shape, (4,))
+            del policy
+        finally:
+            subprocess.run(["umount", mounted], check=True)
+        self.assertNotIn(".lock", os.listdir(copy))
 
     def test_bad_input_raises_value_error(self):
         with self.assertRaisesRegex(ValueError, "FetchJump.*FetchReach"):

@@ -64,6 +64,16 @@ TEST(TrainConfigTest, BadValuesNameTheKey) {
   ExpectErrorMentions([] { TrainConfig::FromJson({{"normaliser", {{"eps2", 1}}}}); }, "eps2");
 }
 
+// 100,000 bounds the demos to record; a dataset's count is what it holds, and its run reopens
+TEST(TrainConfigTest, ADatasetsDemoCountIsNotBoundedAsARecording) {
+  ExpectErrorMentions([] { TrainConfig::FromJson({{"num_demos", 100001}}).Validate(); },
+                      "'num_demos' must be an integer in [1, 100000]");
+  const TrainConfig from_dataset =
+      TrainConfig::FromJson({{"demos", "big_dataset"}, {"num_demos", 100001}});
+  EXPECT_NO_THROW(from_dataset.Validate());
+  EXPECT_NO_THROW(TrainConfig::FromJson(from_dataset.ToJson()).Validate());
+}
+
 TEST(TrainConfigTest, OverridesWalkNestedKeys) {
   Json j = TrainConfig().ToJson();
   ApplyOverride(j, "ddpg.gamma=0.9");

@@ -59,26 +59,39 @@ TEST(RunStartTest, AUsersLockFileIsNotTakenOver) {
 }
 
 TEST(RunStartTest, AFailingStartRemovesOnlyWhatItWrote) {
-  // demos of 30-step episodes: refused after the start has made its folders and files
-  const fs::path root = FreshDir("failing");
-  data::DatasetInfo info = data::MakeInfo(10, "FetchReach");
-  data::WriteDataset(root / "short_demos", info,
-                     {data::MakeEpisode(10, 30, 1), data::MakeEpisode(10, 30, 2)});
-  TrainConfig config = TinyConfig("goalgail");
-  config.demos = (root / "short_demos").string();
-  const fs::path outer = root / "new", run = outer / "a" / "run";
-  // another process writes into the folders the start made, while it runs
-  std::atomic<bool> during_start{false};
-  std::thread other([&] {
-    while (!fs::exists(run / ".cfgail-starting")) std::this_thread::yield();
-    WriteFileAtomic(outer / "notes.txt", "mine");
-    WriteFileAtomic(run / "theirs.txt", "mine");
-    during_start = fs::exists(run / ".cfgail-starting");
-  });
-  const std::string error = ErrorOf([&] { Trainer::Create(config, run); });
-  other.join();
-  ASSERT_TRUE(during_start) << "the start ended before the other files were written";
-  EXPECT_NE(error.find("demo episodes must have 50 steps, got 30"), std::string::npos) << error;
+  // demos of 30-step episodes: refused after the start has made its folders and files. Another
+  // process writes into those folders while the start runs; a start so quick that the writes
+  // came after it is tried again (at most 5 times), so the test cannot pass by timing
+  bool during_start = false;
+  fs::path root, outer, run;
+  std::string error;
+  for (int attempt = 0; attempt < 5 && !during_start; ++attempt) {
+    root = FreshDir("failing");
+    data::DatasetInfo info = data::MakeInfo(10, "FetchReach");
+    std::vector<data::Episode> short_episodes;
+    for (int i = 0; i < 200; ++i) short_episodes.push_back(data::MakeEpisode(10, 30, i));
+    data::WriteDataset(root / "short_demos", info, short_episodes);
+    TrainConfig config = TinyConfig("goalgail");
+    config.demos = (root / "short_demos").string();
+    outer = root / "new";
+    run = outer / "a" / "run";
+    std::atomic<bool> written_during_start{false};
+    std::thread other([&] {
+      while (!fs::exists(run / ".cfgail-starting")) std::this_thread::yield();
+      WriteFileAtomic(outer / "notes.txt", "mine");
+      WriteFileAtomic(run / "theirs.txt", "mine");
+      written_during_start = fs::exists(run / ".cfgail-starting");
+    });
+    error = ErrorOf([&] { Trainer::Create(config, run); });
+    other.join();
+    during_start = written_during_start;
+  }
+  ASSERT_TRUE(during_start) << "in 5 tries the start ended before the other files were written";
+  // named as the user's dataset, not the run's demos/ (which the start had not written)
+  EXPECT_NE(error.find((root / "short_demos").string() +
+                       ": demo episodes must have 50 steps, episode_0 has 30"),
+            std::string::npos)
+      << error;
   EXPECT_EQ(ReadFile(outer / "notes.txt"), "mine");
   EXPECT_EQ(ReadFile(run / "theirs.txt"), "mine");
   std::vector<std::string> left;

@@ -1,5 +1,7 @@
 #include "cfgail/train/config.h"
 
+#include <limits>
+
 #include "cfgail/core/error.h"
 #include "cfgail/env/goal_env.h"
 #include "cfgail/train/presets.h"
@@ -60,7 +62,9 @@ void TrainConfig::Validate() const {
   count("buffer_episodes", buffer_episodes, 1000000);
   count("threads", threads, 256);
   count("ranks", ranks, 1 << 16);
-  count("num_demos", num_demos, 100000);
+  // the demos to record; a --demos dataset's count is the episodes it holds (a run of one with
+  // more than 100,000 must resume, evaluate and render too)
+  count("num_demos", num_demos, demos.empty() ? 100000 : std::numeric_limits<int>::max());
   count("reward_samples", reward_samples, 1 << 20);
   Require(noise_eps >= 0, "noise_eps", ">= 0", noise_eps);
   Require(random_eps >= 0 && random_eps <= 1, "random_eps", "in [0, 1]", random_eps);

@@ -53,7 +53,7 @@ Json WriteProbe(Trainer& trainer, const std::vector<data::Episode>& goal_sources
 
 Json EvaluateRun(const fs::path& run_dir, int episodes, uint64_t seed, bool write_rewards) {
   if (episodes <= 0) throw Error("--episodes must be positive, got " + std::to_string(episodes));
-  std::unique_ptr<Trainer> trainer = Trainer::Open(run_dir);
+  std::unique_ptr<Trainer> trainer = Trainer::Open(run_dir, LockMode::kWrite);
   const std::vector<data::Episode> tests = trainer->TestEpisodes(episodes, seed);
   Json result = {{"run", run_dir.string()},
                  {"env", trainer->Config().env},
@@ -82,7 +82,7 @@ Json RefitRun(const fs::path& run_dir, const fs::path& out_dir, const RefitOptio
       throw Error("refit: --set changes discriminator.<key> only, got '" + o + "'");
     }
   }
-  std::unique_ptr<Trainer> trainer = Trainer::Open(run_dir);
+  std::unique_ptr<Trainer> trainer = Trainer::Open(run_dir, LockMode::kRead);
   std::error_code unused;
   if (fs::exists(out_dir) && fs::equivalent(out_dir, run_dir, unused)) {
     throw Error("refit: --out must not be the run directory " + run_dir.string());

@@ -167,12 +167,26 @@ struct Trainer::Impl : RunState {
     if (config.demos.empty()) {
       recorded = RecordDemos(*env, config.num_demos, SplitSeed(config.seed, kDemoEpisodes));
     } else {
-      recorded.episodes = data::ReadDataset(config.demos, config.env).episodes;
+      recorded.episodes = ReadDemos(config.demos);
       recorded.info = DatasetInfoFor(*env, expert::MakeExpert(*env)->Name());
       config.num_demos = static_cast<int>(recorded.episodes.size());
     }
     demos = recorded.episodes;
     if (rank == 0) data::WriteDataset(DemosDir(), recorded.info, demos);
+  }
+
+  // the episodes of the dataset at `dir`, each of the task's full horizon (errors name `dir`:
+  // the user's dataset at a start, the run's demos/ at a resume)
+  std::vector<data::Episode> ReadDemos(const fs::path& dir) const {
+    std::vector<data::Episode> episodes = data::ReadDataset(dir, config.env).episodes;
+    for (size_t i = 0; i < episodes.size(); ++i) {
+      if (episodes[i].Steps() != env->MaxEpisodeSteps()) {
+        throw Error(dir.string() + ": demo episodes must have " +
+                    std::to_string(env->MaxEpisodeSteps()) + " steps, episode_" +
+                    std::to_string(i) + " has " + std::to_string(episodes[i].Steps()));
+      }
+    }
+    return episodes;
   }
 
   // the expert buffer, relabelled like policy data; demos also seed the normalisers
@@ -181,11 +195,6 @@ struct Trainer::Impl : RunState {
         env->ObsDim(), env->GoalDim(), env->ActionDim(), env->MaxEpisodeSteps(),
         static_cast<int>(demos.size()), SplitSeed(rank_seed, kExpertBuffer));
     for (const data::Episode& e : demos) {
-      if (e.Steps() != env->MaxEpisodeSteps()) {
-        throw Error(DemosDir().string() + ": demo episodes must have " +
-                    std::to_string(env->MaxEpisodeSteps()) + " steps, got " +
-                    std::to_string(e.Steps()));
-      }
       StoreEpisode(e, *expert_buffer);
       if (update_normalisers) agent->UpdateNormalisers(e, norm_rng);
     }
@@ -361,15 +370,15 @@ std::unique_ptr<Trainer> Trainer::Create(const TrainConfig& config_in, const fs:
 }
 
 std::unique_ptr<Trainer> Trainer::Resume(const fs::path& run_dir, int epochs, Collective* world) {
-  return Load(run_dir, epochs, world, true);
+  return Load(run_dir, epochs, world, true, LockMode::kWrite);
 }
 
-std::unique_ptr<Trainer> Trainer::Open(const fs::path& run_dir) {
-  return Load(run_dir, 0, nullptr, false);
+std::unique_ptr<Trainer> Trainer::Open(const fs::path& run_dir, LockMode mode) {
+  return Load(run_dir, 0, nullptr, false, mode);
 }
 
 std::unique_ptr<Trainer> Trainer::Load(const fs::path& run_dir, int epochs, Collective* world,
-                                       bool to_train) {
+                                       bool to_train, LockMode mode) {
   if (!fs::exists(run_dir / "config.json")) {
     throw Error(run_dir.string() + ": not a cfgail run (no config.json)");
   }
@@ -377,10 +386,13 @@ std::unique_ptr<Trainer> Trainer::Load(const fs::path& run_dir, int epochs, Coll
   if (to_train) CheckRanks(run_dir, config.ranks, world);
   std::unique_ptr<RunLock> lock;
   if (RankOf(world) == 0) {
-    lock = std::make_unique<RunLock>(run_dir);
-    // staging left by a killed process of this run (this one holds the lock: no other writes)
-    RemoveStaleStagingIn(run_dir, StagingScope::kAll);
-    RemoveStaleStagingIn(run_dir / "rewards", StagingScope::kAll);
+    lock = std::make_unique<RunLock>(run_dir, mode);
+    // staging left by a killed process of this run (a writer holds the lock alone: no other
+    // writes; a reader leaves the run as it is)
+    if (mode == LockMode::kWrite) {
+      RemoveStaleStagingIn(run_dir, StagingScope::kAll);
+      RemoveStaleStagingIn(run_dir / "rewards", StagingScope::kAll);
+    }
   }
   if (epochs > 0) config.epochs = std::max(config.epochs, epochs);
   auto impl = std::make_unique<Impl>(config, run_dir, std::move(lock), world);
@@ -390,7 +402,7 @@ std::unique_ptr<Trainer> Trainer::Load(const fs::path& run_dir, int epochs, Coll
     if (to_train) CheckRewardSamples(run_dir / "rewards" / "samples.csv.gz");
   }
   if (config.UsesDemos()) {
-    impl->demos = data::ReadDataset(impl->DemosDir(), config.env).episodes;
+    impl->demos = impl->ReadDemos(impl->DemosDir());
     impl->LoadExpertBuffer(false);
   }
   LoadCheckpoint(*impl, run_dir, config.ranks);

@@ -12,6 +12,7 @@
 
 #include "cfgail/core/collective.h"
 #include "cfgail/core/json.h"
+#include "cfgail/core/run_lock.h"
 #include "cfgail/data/episode.h"
 #include "cfgail/expert/policy.h"
 #include "cfgail/train/agent.h"
@@ -38,9 +39,11 @@ class Trainer {
   static std::unique_ptr<Trainer> Resume(const std::filesystem::path& run_dir, int epochs = 0,
                                          Collective* world = nullptr);
   // Opens the run in `run_dir` at its last checkpoint to act, evaluate and probe in this one
-  // process (`cfgail eval`, the Python module): rank 0's part for a run of several ranks, whose
-  // Train is then the Resume Error.
-  static std::unique_ptr<Trainer> Open(const std::filesystem::path& run_dir);
+  // process (`cfgail eval`, render, refit-d, the Python module): rank 0's part for a run of
+  // several ranks, whose Train is then the Resume Error. kRead shares the run with other readers
+  // (and works on read-only storage): for callers that write nothing into it; kWrite (eval, which
+  // writes eval.json) holds it alone.
+  static std::unique_ptr<Trainer> Open(const std::filesystem::path& run_dir, LockMode mode);
   // Appends {commit, command, from_epoch, blas_core} of a resumed training call to run.json's
   // "resumes". Returns a warning when the run last trained on another OpenBLAS core
   // (nn::BlasCore: its float results differ), else "". Does nothing on ranks other than 0.
@@ -76,7 +79,7 @@ class Trainer {
   explicit Trainer(std::unique_ptr<Impl> impl);
   // Resume (to_train) and Open
   static std::unique_ptr<Trainer> Load(const std::filesystem::path& run_dir, int epochs,
-                                       Collective* world, bool to_train);
+                                       Collective* world, bool to_train, LockMode mode);
   std::unique_ptr<Impl> impl_;
 };
 
