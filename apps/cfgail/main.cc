@@ -68,6 +68,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "cfgail: error: out of memory (a size in the config too large?)\n");
     return 1;
   } catch (const std::exception& e) {
+    // LibTorch out of memory: its first line, without the backtrace that follows
+    const std::string what = e.what();
+    if (what.find("can't allocate memory") != std::string::npos) {
+      std::fprintf(stderr, "cfgail: error: out of memory: %s (a size in the config too large for "
+                   "this machine?)\n", what.substr(0, what.find('\n')).c_str());
+      return 1;
+    }
     // oneDNN refusing bfloat16 products (e.g. under DNNL_MAX_CPU_ISA=AVX2) says only this
     if (std::string(e.what()).find("could not create a primitive descriptor") != std::string::npos) {
       std::fprintf(stderr,

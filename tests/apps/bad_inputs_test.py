@@ -83,6 +83,10 @@ ROWS = [
          stderr=r"main_data.hdf5: damaged \(sha256"),
     dict(name="inspect garbage hdf5 without checksum", args="inspect {dir}/dataset",
          setup=["dataset", "not_ours", "garbage"], stderr=r"main_data.hdf5: not a readable HDF5"),
+    dict(name="inspect 10^7 declared steps never written", args="inspect {dir}/dataset",
+         setup=["dataset", "declared_steps"],
+         stderr=r"episode_0/observations/observation: declares \[10000001, 10\] values \(800 MB\) "
+                r"but stores 0 bytes; expected every value written"),
     # cfgail inspect, train --demos: parts of a checksummed file stored elsewhere
     dict(name="inspect an external link to a FIFO", args="inspect {dir}/dataset", timeout=30,
          setup=["dataset", "external_link"],
@@ -135,6 +139,9 @@ ROWS = [
                 r"got 18446744073709551616"),
     dict(name="demos a seed beyond 64 bits", args=DEMOS + " {dir}/out --seed 99999999999999999999",
          stderr=r"--seed: expected an integer from 0 to 18446744073709551615"),
+    dict(name="train networks beyond the memory", args="train --run {dir}/r --set ddpg.hidden=[100000,100000]",
+         stderr=r"^cfgail: error: ddpg.hidden=\[100000,100000\]: the run needs about \d.* of memory "
+                r"\(this key .*\), and .* is available \("),
     dict(name="train a thousand threads", args="train --run {dir}/r --threads 1000",
          stderr=r"'threads' must be an integer in \[1, 256\], got 1000"),
     dict(name="train zero demos", args="train --run {dir}/r --num-demos 0",
@@ -315,6 +322,26 @@ def actions_elsewhere(f, kind, d):
                          external=[("fifo", 0, actions.nbytes)])
 
 
+def declare_unwritten_steps(d):
+    """episode_0 declares 10^7 steps (the env spec allows them) with an observation dataset of
+    that shape whose chunks were never written: a few KB that would read as 800 MB of fill values."""
+    def declare(f):
+        episode = f["episode_0"]
+        episode.attrs["total_steps"] = 10**7
+        del episode["observations/observation"]
+        episode.create_dataset("observations/observation", shape=(10**7 + 1, 10), dtype="f8",
+                               chunks=(4096, 10))
+
+    def allow(metadata):
+        spec = json.loads(metadata["env_spec"])
+        spec["max_episode_steps"] = 10**7
+        metadata["env_spec"] = json.dumps(spec)
+        metadata["total_steps"] += 10**7 - 50
+
+    relink_hdf5(d, declare)
+    edit_metadata(d, allow)
+
+
 def claim_push(metadata):
     metadata["env_spec"] = metadata["env_spec"].replace("FetchReach-v4", "FetchPush-v4")
 
@@ -344,6 +371,7 @@ FIXTURES = {
     "external_link": lambda d, t: relink_hdf5(d, lambda f: actions_elsewhere(f, "external_link", d)),
     "soft_link": lambda d, t: relink_hdf5(d, lambda f: actions_elsewhere(f, "soft_link", d)),
     "external_storage": lambda d, t: relink_hdf5(d, lambda f: actions_elsewhere(f, "storage", d)),
+    "declared_steps": lambda d, t: declare_unwritten_steps(d),
     # a finished one-epoch FetchReach her run (made beside the template dataset)
     "run": lambda d, t: shutil.copytree(os.path.join(os.path.dirname(t), "run"),
                                         os.path.join(d, "run")),

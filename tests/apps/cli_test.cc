@@ -1,6 +1,10 @@
 // Smoke runs of every subcommand, and bad input: a clear message naming the input, a non-zero
 // exit, and no partial output.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -11,6 +15,9 @@
 #include <vector>
 
 #include "cfgail/core/json.h"
+#include "cfgail/env/goal_env.h"
+#include "cfgail/train/config.h"
+#include "cfgail/train/memory_estimate.h"
 #include "tests/apps/run_cli.h"
 
 namespace cfgail {
@@ -127,6 +134,59 @@ TEST(CliTest, Bf16WhereItIsEmulatedIsRefusedUnlessAllowed) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   // run.json says how its bfloat16 products ran
   EXPECT_EQ(ReadJsonFile(allowed / "run.json")["bf16_products"].get<std::string>().rfind("emulated", 0), 0u);
+}
+
+// `cfgail <args>` in a child process (no shell); its exit code and its peak RSS in bytes
+std::pair<int, double> RunMeasured(const std::vector<std::string>& args) {
+  std::vector<char*> argv = {const_cast<char*>(CFGAIL_BINARY)};
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const pid_t child = fork();
+  if (child == 0) {
+    // the run's own output is not the test's
+    const int null = open("/dev/null", O_WRONLY);
+    dup2(null, STDOUT_FILENO);
+    dup2(null, STDERR_FILENO);
+    execv(CFGAIL_BINARY, argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  struct rusage usage {};
+  wait4(child, &status, 0, &usage);
+  return {WEXITSTATUS(status), usage.ru_maxrss * 1024.0};
+}
+
+// the memory estimate against the peak RSS of short FetchReach runs, each with one size raised
+// far above its default: within a factor of 2 either way
+TEST(CliTest, TheMemoryEstimateIsWithinTwiceARunsPeak) {
+  const auto env = env::MakeEnv("FetchReach");
+  const train::AgentDims dims{env->ObsDim(), env->GoalDim(), env->ActionDim()};
+  for (const std::vector<std::string> raised :
+       {std::vector<std::string>{"batch_size=65536"},
+        {"discriminator.batch_size=32768", "ddpg.hidden=[1024,1024,1024]"}}) {
+    std::vector<std::string> args = {"train", "--env", "FetchReach", "--method", "cf-goalgail",
+                                     "--epochs", "1", "--quiet", "--run",
+                                     Fresh("memory").string()};
+    for (const std::string& key : std::vector<std::string>{
+             "cycles=1", "updates_per_cycle=2", "test_episodes=1", "num_demos=2",
+             "discriminator.updates_per_cycle=2", "scm.pretrain_iterations=2"}) {
+      args.insert(args.end(), {"--set", key});
+    }
+    Json config = train::TrainConfig{}.ToJson();
+    config["env"] = "FetchReach";
+    for (const std::string& key : raised) {
+      args.insert(args.end(), {"--set", key});
+      train::ApplyOverride(config, key);
+    }
+    const auto [exit_code, peak] = RunMeasured(args);
+    ASSERT_EQ(exit_code, 0) << raised[0];
+    const double estimate =
+        train::PeakBytes(train::EstimateMemory(train::TrainConfig::FromJson(config), dims, 50));
+    std::printf("%s: estimate %.3g bytes, peak RSS %.3g bytes (ratio %.2f)\n", raised[0].c_str(),
+                estimate, peak, estimate / peak);
+    EXPECT_GT(estimate, peak / 2) << raised[0] << ": peak " << peak;
+    EXPECT_LT(estimate, peak * 2) << raised[0] << ": peak " << peak;
+  }
 }
 
 TEST(CliTest, TrainResumeEval) {

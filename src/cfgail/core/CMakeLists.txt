@@ -1,3 +1,3 @@
 cfgail_library(cfgail_core
-  SOURCES rng.cc files.cc progress.cc json.cc sha256.cc run_lock.cc gzip.cc phase_times.cc
+  SOURCES rng.cc files.cc progress.cc json.cc sha256.cc run_lock.cc gzip.cc phase_times.cc memory.cc
   DEPS nlohmann_json::nlohmann_json ZLIB::ZLIB)

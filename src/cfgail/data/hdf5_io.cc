@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "cfgail/core/error.h"
+#include "cfgail/core/memory.h"
 
 namespace cfgail::data {
 namespace {
@@ -138,6 +139,28 @@ void WriteArray(hid_t parent, const std::string& name, hid_t file_type, hid_t me
         what + ": write failed");
 }
 
+// a dataset's declared shape must be backed by what the file stores (unwritten chunks would read
+// as fill values: a few KB could declare gigabytes), and its values, read as doubles, must fit the
+// memory this process may still take
+void CheckDeclaredSize(hid_t dataset, hid_t create_list, hid_t type,
+                       const std::vector<hsize_t>& shape, const std::string& what) {
+  double values = 1;
+  for (hsize_t extent : shape) values *= static_cast<double>(extent);
+  const double declared = values * static_cast<double>(H5Tget_size(type));
+  const double stored = static_cast<double>(H5Dget_storage_size(dataset));
+  const bool compressed = H5Pget_nfilters(create_list) > 0;
+  if (!compressed && stored < declared) {
+    throw Error(what + ": declares " + ShapeString(shape) + " values (" + ShownBytes(declared) +
+                ") but stores " + ShownBytes(stored) + "; expected every value written");
+  }
+  const AvailableMemory available = MemoryAvailable();
+  if (values * sizeof(double) > available.bytes) {
+    throw Error(what + ": " + ShapeString(shape) + " values need " +
+                ShownBytes(values * sizeof(double)) + " of memory, and " +
+                ShownBytes(available.bytes) + " is available (" + available.limit + ")");
+  }
+}
+
 // opens dataset `name`, checking that it exists, has type class `type_class` and shape `shape`
 H5Id OpenArray(hid_t parent, const std::string& name, H5T_class_t type_class,
                const std::string& type_name, const std::vector<hsize_t>& shape,
@@ -162,6 +185,7 @@ H5Id OpenArray(hid_t parent, const std::string& name, H5T_class_t type_class,
   if (actual != shape) {
     throw Error(what + ": expected shape " + ShapeString(shape) + ", got " + ShapeString(actual));
   }
+  CheckDeclaredSize(dataset.get(), create_list.get(), type.get(), shape, what);
   return dataset;
 }
 

@@ -26,8 +26,9 @@
 #include "cfgail/train/agent.h"
 #include "cfgail/train/algorithm.h"
 #include "cfgail/train/checkpoint.h"
-#include "cfgail/train/data_parallel.h"
 #include "cfgail/train/build_commit.h"
+#include "cfgail/train/data_parallel.h"
+#include "cfgail/train/memory_estimate.h"
 #include "cfgail/train/rollout.h"
 #include "cfgail/train/run_files.h"
 
@@ -272,6 +273,12 @@ void CheckBf16Products(const TrainConfig& c) {
               "allow_emulated_bf16=true to run emulated anyway");
 }
 
+// Refuses a config whose networks and buffers cannot fit the memory this process may take.
+void CheckFitsMemory(const TrainConfig& c) {
+  const std::unique_ptr<env::GoalEnv> env = env::MakeEnv(c.env);
+  CheckMemory(c, {env->ObsDim(), env->GoalDim(), env->ActionDim()}, env->MaxEpisodeSteps());
+}
+
 }  // namespace
 
 Trainer::Trainer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -282,6 +289,7 @@ std::unique_ptr<Trainer> Trainer::Create(const TrainConfig& config_in, const fs:
   TrainConfig config = config_in;
   config.ranks = SizeOf(world);
   CheckBf16Products(config);
+  CheckFitsMemory(config);
   if (RankOf(world) > 0) {
     // another rank: its own state and its part of the first checkpoint; rank 0 does the rest
     auto impl = std::make_unique<Impl>(config, run_dir, nullptr, world);
@@ -384,6 +392,7 @@ std::unique_ptr<Trainer> Trainer::Load(const fs::path& run_dir, int epochs, Coll
   }
   TrainConfig config = TrainConfig::FromJson(ReadJsonFile(run_dir / "config.json"));
   if (to_train) CheckRanks(run_dir, config.ranks, world);
+  CheckFitsMemory(config);
   std::unique_ptr<RunLock> lock;
   if (RankOf(world) == 0) {
     lock = std::make_unique<RunLock>(run_dir, mode);
