@@ -26,6 +26,7 @@ struct TrainArgs {
   int num_demos = 0;
   std::vector<std::string> overrides;
   int stop_after = 0;
+  double mpi_timeout_s = 600;
   bool quiet = false;
 };
 
@@ -95,9 +96,15 @@ void AddTrainCommand(CLI::App& app, const std::string& command_line) {
   cmd->add_option("--resume", args->resume, "Continue the run in this directory from its checkpoint");
   cmd->add_option("--stop-after", args->stop_after, "Stop after this many epochs of this call");
   cmd->add_flag("--quiet", args->quiet, "No progress line");
+  cmd->add_option("--mpi-timeout", args->mpi_timeout_s,
+                  "Under mpirun: seconds a rank may wait in one collective before every rank ends\n"
+                  "with a message (a rank stopped, hung or died); the run then resumes from its\n"
+                  "last checkpoint. 0: wait for ever")
+      ->check(CLI::Range(0.0, 1e7))
+      ->capture_default_str();
   cmd->callback([args, cmd, command_line] {
     // under mpirun: one run over all ranks, rank 0 writing the run directory and the output
-    const std::unique_ptr<train::MpiWorld> mpi = train::MpiWorld::JoinIfLaunched();
+    const std::unique_ptr<train::MpiWorld> mpi = train::MpiWorld::JoinIfLaunched(args->mpi_timeout_s);
     Collective* world = mpi ? mpi->ForTraining() : nullptr;
     const bool rank0 = RankOf(world) == 0;
     std::unique_ptr<train::Trainer> trainer;
@@ -108,13 +115,15 @@ void AddTrainCommand(CLI::App& app, const std::string& command_line) {
                                "--num-demos", "--config", "--preset", "--set"}) {
         if (cmd->count(flag) > 0) {
           throw Error(std::string("--resume continues ") + args->resume + " as its config.json says; " +
-                      flag + " would change the run (only --epochs, --stop-after and --quiet apply)");
+                      flag + " would change the run (only --epochs, --stop-after, --quiet and "
+                      "--mpi-timeout apply)");
         }
       }
       if (cmd->count("--epochs") > 0 && args->epochs <= 0) {
         throw Error("--epochs must be a positive integer, got " + std::to_string(args->epochs));
       }
       run_dir = args->resume;
+      if (mpi) mpi->SetResumeHint("cfgail train --resume " + run_dir.string());
       trainer = train::Trainer::Resume(run_dir, cmd->count("--epochs") ? args->epochs : 0, world);
       const std::string warning = trainer->RecordResume(command_line);
       if (!warning.empty()) std::fprintf(stderr, "cfgail train: warning: %s\n", warning.c_str());
@@ -128,6 +137,7 @@ void AddTrainCommand(CLI::App& app, const std::string& command_line) {
                                         (config.env + "-" + train::MethodName(config.method) + "-s" +
                                          std::to_string(config.seed))
                                   : std::filesystem::path(args->run);
+      if (mpi) mpi->SetResumeHint("cfgail train --resume " + run_dir.string());
       trainer = train::Trainer::Create(config, run_dir, command_line, world);
       // the hyperparameters as a table at start
       if (rank0) {

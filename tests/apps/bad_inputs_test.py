@@ -170,7 +170,8 @@ ROWS = [
          stderr=r"out: not empty and not a cfgail run \(no config.json; holds data\)"),
     # cfgail train --resume: what it continues, and damaged checkpoints
     dict(name="resume with --set", args="train --resume {dir}/run --set cycles=3", setup=["run"],
-         stderr=r"--set would change the run \(only --epochs, --stop-after and --quiet apply\)"),
+         stderr=r"--set would change the run \(only --epochs, --stop-after, --quiet and "
+                r"--mpi-timeout apply\)"),
     dict(name="resume with --seed", args="train --resume {dir}/run --seed 5", setup=["run"],
          stderr=r"--seed would change the run"),
     dict(name="resume a folder without a run", args="train --resume {dir}",

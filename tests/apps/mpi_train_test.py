@@ -3,6 +3,8 @@
 - 2 ranks: a run stopped after 1 epoch and resumed, then killed (kill -9 of rank 1 during an
   epoch) and resumed again, ends with the rows of an uninterrupted 2-rank run; the checkpoint
   holds both ranks' parts; resuming it with 1 process is a clear error naming both numbers;
+- 2 ranks: a rank stopped with SIGSTOP ends the job within --mpi-timeout with one clear line,
+  and the run resumes;
 - 2 ranks: FetchReach her reaches >= 0.9 success (50 evaluation episodes) within the budget of the
   one-process Reach learning test (3 epochs of 10 cycles); eval and render open the run in one
   process.
@@ -12,6 +14,7 @@ usage: mpi_train_test.py MPIRUN CFGAIL_BINARY
 import csv
 import json
 import os
+import signal
 import subprocess
 import sys
 import tempfile
@@ -30,6 +33,20 @@ def progress(run):
         rows = list(csv.reader(f))
     keep = [i for i, c in enumerate(rows[0]) if c not in ("wall_s", "time/updates_per_s")]
     return [[row[i] for i in keep] for row in rows]
+
+
+def rank_process(mpirun_pid, rank):
+    """The PID of rank `rank` among mpirun's children (from its OMPI_COMM_WORLD_RANK), or None."""
+    children = subprocess.run(["pgrep", "-P", str(mpirun_pid)], capture_output=True, text=True)
+    for pid in map(int, children.stdout.split()):
+        try:
+            with open(f"/proc/{pid}/environ", "rb") as f:
+                environ = f.read().split(b"\0")
+        except OSError:
+            continue
+        if f"OMPI_COMM_WORLD_RANK={rank}".encode() in environ:
+            return pid
+    return None
 
 
 def run(cmd, expect_ok=True):
@@ -90,6 +107,41 @@ def main():
     left = [n for n in os.listdir(parted) if ".tmp" in n]
     if left:
         sys.exit(f"staging left behind: {left}")
+
+    # 2 ranks: a stopped rank (SIGSTOP) does not hang the job: within --mpi-timeout the other
+    # rank ends it with one line naming the wait, and the run resumes from its checkpoint
+    stopped = os.path.join(root, "stopped")
+    job = subprocess.Popen(mpi(2) + ["train", "--run", stopped, "--epochs", "500",
+                                     "--mpi-timeout", "5"] + TINY,
+                           stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    while job.poll() is None and (not os.path.exists(os.path.join(stopped, "progress.csv"))
+                                  or len(progress(stopped)) < 3):
+        time.sleep(0.05)
+    rank1 = rank_process(job.pid, 1)
+    if job.poll() is not None or rank1 is None:
+        sys.exit(f"the 2-rank run to stop ended early or has no rank 1 (exit {job.poll()})")
+    os.kill(rank1, signal.SIGSTOP)
+    started = time.time()
+    try:
+        _, err = job.communicate(timeout=120)
+    except subprocess.TimeoutExpired:
+        os.kill(rank1, signal.SIGKILL)
+        job.kill()
+        sys.exit("a stopped rank hung the 2-rank job for 120 s")
+    waited = time.time() - started
+    timeout_line = [l for l in err.splitlines() if "--mpi-timeout 5" in l]
+    if job.returncode == 0 or len(timeout_line) != 1 or "waited" not in timeout_line[0] \
+            or "cfgail train --resume " + stopped not in timeout_line[0]:
+        sys.exit(f"a stopped rank did not end the job with one clear line (exit "
+                 f"{job.returncode}):\n{err}")
+    if os.path.exists(f"/proc/{rank1}") and open(f"/proc/{rank1}/stat").read().split()[2] != "Z":
+        os.kill(rank1, signal.SIGKILL)
+        sys.exit("the stopped rank was left running after the job ended")
+    epochs_then = len(progress(stopped)) - 1
+    run(mpi(2) + ["train", "--resume", stopped, "--stop-after", "1", "--quiet"])
+    if len(progress(stopped)) - 1 != epochs_then + 1:
+        sys.exit("the timed-out run did not resume from its checkpoint")
+    print(f"a stopped rank ended the 2-rank job {waited:.0f} s after the stop (--mpi-timeout 5)")
 
     # 2 ranks learn FetchReach with her within the one-process test's budget
     reach = os.path.join(root, "reach")

@@ -5,9 +5,17 @@
 #define MPICH_SKIP_MPICXX 1
 #include <mpi.h>
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
 #include <climits>
+#include <condition_variable>
+#include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <mutex>
+#include <thread>
 
 #include "cfgail/core/error.h"
 
@@ -36,12 +44,92 @@ void InPieces(long n, Call call) {
 
 }  // namespace
 
-std::unique_ptr<MpiWorld> MpiWorld::JoinIfLaunched() {
+// A thread that watches the collective in progress: one that has waited longer than the timeout
+// ends the process (mpirun then ends every rank; a checkpoint is promoted whole or not at all, so
+// the run resumes from the last one). The collectives themselves stay MPI's blocking calls, so
+// that a run computes the same bits with and without the watch.
+class MpiWorld::Watchdog {
+ public:
+  Watchdog(double timeout_s, int rank) : timeout_s_(timeout_s), rank_(rank) {
+    thread_ = std::thread([this] { Watch(); });
+  }
+  ~Watchdog() {
+    {
+      std::lock_guard<std::mutex> hold(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_one();
+    thread_.join();
+  }
+  void SetHint(const std::string& hint) {
+    std::lock_guard<std::mutex> hold(mutex_);
+    hint_ = hint;
+  }
+  // marks the start and end of a collective
+  void Enter(const char* call) {
+    std::lock_guard<std::mutex> hold(mutex_);
+    call_ = call;
+    since_ = Clock::now();
+  }
+  void Leave() {
+    std::lock_guard<std::mutex> hold(mutex_);
+    call_ = nullptr;
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  void Watch() {
+    const auto period = std::chrono::duration<double>(std::min(1.0, timeout_s_ / 4));
+    std::unique_lock<std::mutex> hold(mutex_);
+    while (!wake_.wait_for(hold, period, [this] { return stop_; })) {
+      if (call_ == nullptr) continue;
+      const double waited = std::chrono::duration<double>(Clock::now() - since_).count();
+      if (waited <= timeout_s_) continue;
+      std::fprintf(stderr,
+                   "cfgail: error: rank %d waited %.0f s in %s for the other ranks (--mpi-timeout "
+                   "%g): a rank has stopped, hung or died, so every rank ends now; %s continues "
+                   "the run from its last checkpoint\n",
+                   rank_, waited, call_, timeout_s_,
+                   hint_.empty() ? "cfgail train --resume RUN" : hint_.c_str());
+      std::fflush(stderr);
+      _exit(1);
+    }
+  }
+  const double timeout_s_;
+  const int rank_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stop_ = false;
+  const char* call_ = nullptr;
+  Clock::time_point since_;
+  std::string hint_;
+  std::thread thread_;
+};
+
+namespace {
+
+// the watch over one collective call, for its scope (no watchdog: nothing)
+class Watched {
+ public:
+  Watched(std::unique_ptr<MpiWorld::Watchdog>& dog, const char* call) : dog_(dog.get()) {
+    if (dog_) dog_->Enter(call);
+  }
+  ~Watched() {
+    if (dog_) dog_->Leave();
+  }
+
+ private:
+  MpiWorld::Watchdog* dog_;
+};
+
+}  // namespace
+
+std::unique_ptr<MpiWorld> MpiWorld::JoinIfLaunched(double timeout_s) {
   if (!Launched()) return nullptr;
-  return std::unique_ptr<MpiWorld>(new MpiWorld());
+  return std::unique_ptr<MpiWorld>(new MpiWorld(timeout_s));
 }
 
-MpiWorld::MpiWorld() {
+MpiWorld::MpiWorld(double timeout_s) {
   int initialised = 0;
   MPI_Initialized(&initialised);
   if (!initialised) Check(MPI_Init(nullptr, nullptr), "MPI_Init");
@@ -49,15 +137,22 @@ MpiWorld::MpiWorld() {
   MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
   MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  if (size_ > 1 && timeout_s > 0) watchdog_ = std::make_unique<Watchdog>(timeout_s, rank_);
 }
 
 MpiWorld::~MpiWorld() {
+  watchdog_.reset();
   // a failing rank exits without MPI_Finalize (which would wait for the others): mpirun then
   // stops the whole job on its non-zero exit
   if (std::uncaught_exceptions() == 0) MPI_Finalize();
 }
 
+void MpiWorld::SetResumeHint(const std::string& hint) {
+  if (watchdog_) watchdog_->SetHint(hint);
+}
+
 void MpiWorld::Sum(double* values, long n) {
+  const Watched watch(watchdog_, "MPI_Allreduce");
   InPieces(n, [values](long offset, int count) {
     Check(MPI_Allreduce(MPI_IN_PLACE, values + offset, count, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD),
           "MPI_Allreduce");
@@ -65,6 +160,7 @@ void MpiWorld::Sum(double* values, long n) {
 }
 
 void MpiWorld::Sum(float* values, long n) {
+  const Watched watch(watchdog_, "MPI_Allreduce");
   InPieces(n, [values](long offset, int count) {
     Check(MPI_Allreduce(MPI_IN_PLACE, values + offset, count, MPI_FLOAT, MPI_SUM, MPI_COMM_WORLD),
           "MPI_Allreduce");
@@ -72,12 +168,14 @@ void MpiWorld::Sum(float* values, long n) {
 }
 
 void MpiWorld::Broadcast(float* values, long n) {
+  const Watched watch(watchdog_, "MPI_Bcast");
   InPieces(n, [values](long offset, int count) {
     Check(MPI_Bcast(values + offset, count, MPI_FLOAT, 0, MPI_COMM_WORLD), "MPI_Bcast");
   });
 }
 
 void MpiWorld::Broadcast(std::string& text) {
+  const Watched watch(watchdog_, "MPI_Bcast");
   long size = static_cast<long>(text.size());
   Check(MPI_Bcast(&size, 1, MPI_LONG, 0, MPI_COMM_WORLD), "MPI_Bcast");
   text.resize(size);
@@ -87,6 +185,7 @@ void MpiWorld::Broadcast(std::string& text) {
 }
 
 std::vector<std::string> MpiWorld::Gather(const std::string& text) {
+  const Watched watch(watchdog_, "MPI_Gather");
   // the lengths, then the bytes (texts here are short: reports of a few hundred bytes)
   int length = static_cast<int>(text.size());
   std::vector<int> lengths(rank_ == 0 ? size_ : 0), offsets(lengths.size());
