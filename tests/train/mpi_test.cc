@@ -135,6 +135,21 @@ TEST_P(MpiMethodTest, LearnableStateIsTheSameOnBothRanksAfterUpdates) {
   EXPECT_NE(apart[0], apart[1]) << "the ranks would agree without averaging";
 }
 
+// a refit's fresh D (Trainer::RefitDiscriminator) starts from rank 0's weights and averages its
+// gradients over the ranks, as the run's own D does
+TEST(MpiTest, AResetDiscriminatorStaysOnTheRanks) {
+  RankLearner shared("goalgail", g_world);
+  auto* goalgail = dynamic_cast<GoalGail*>(shared.learner.get());
+  ASSERT_NE(goalgail, nullptr);
+  torch::manual_seed(40 + g_world->Rank());  // alone, each rank would start D elsewhere
+  goalgail->ResetDiscriminator(TinyConfig("goalgail").discriminator);
+  for (int k = 0; k < 2; ++k) {
+    shared.learner->UpdateDiscriminator(*shared.policy, *shared.expert, shared.rng);
+  }
+  const std::vector<std::string> digests = AllTexts(shared.Digest());
+  EXPECT_EQ(digests[0], digests[1]) << "the reset D differs between the ranks";
+}
+
 INSTANTIATE_TEST_SUITE_P(Methods, MpiMethodTest,
                          ::testing::Values("her", "goalgail", "cf-goalgail"),
                          [](const auto& info) {

@@ -256,6 +256,7 @@ GoalGail::GoalGail(const TrainConfig& config, AgentDims dims, rl::RewardFn env_r
     : Learner(config, dims, std::move(env_reward), actor_in_dim, DdpgConfigForReward(config),
               world),
       transform_(config.reward),
+      world_(world),
       disc_(std::make_unique<gail::Discriminator>(dims.obs + dims.goal + dims.action,
                                                   config.discriminator, world)) {}
 
@@ -310,7 +311,8 @@ Metrics GoalGail::UpdateDiscriminator(rl::ReplayBuffer& policy, rl::ReplayBuffer
 }
 
 void GoalGail::ResetDiscriminator(const gail::DiscriminatorConfig& config) {
-  disc_ = std::make_unique<gail::Discriminator>(dims_.obs + dims_.goal + dims_.action, config);
+  disc_ = std::make_unique<gail::Discriminator>(dims_.obs + dims_.goal + dims_.action, config,
+                                                world_);
 }
 
 void GoalGail::Save(const std::filesystem::path& dir) const {

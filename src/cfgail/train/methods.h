@@ -130,7 +130,8 @@ class GoalGail : public Learner {
   // both sides' actions noised (discriminator.action_noise).
   gail::DiscriminatorBatch DiscriminatorBatchFor(rl::ReplayBuffer& policy,
                                                  rl::ReplayBuffer& expert, Rng& rng);
-  // A freshly initialised D (torch's global RNG) with `config` in place of the current one.
+  // A freshly initialised D (torch's global RNG) with `config` in place of the current one, over
+  // the same ranks (rank 0's initial weights, gradients averaged).
   void ResetDiscriminator(const gail::DiscriminatorConfig& config);
 
   void Save(const std::filesystem::path& dir) const override;
@@ -143,6 +144,7 @@ class GoalGail : public Learner {
 
  private:
   gail::RewardTransform transform_;
+  Collective* world_;  // D's ranks, a reset D's too
   std::unique_ptr<gail::Discriminator> disc_;
 };
 
