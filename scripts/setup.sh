@@ -16,6 +16,7 @@ packages=(
   pybind11-dev python3-dev            # the Python module
   libopenmpi-dev openmpi-bin          # data-parallel training over MPI (mpirun -np N cfgail train)
   python3 python3-h5py python3-numpy python3-matplotlib  # dataset interop test, figures
+  python3-venv                        # .venv/: the pinned Python stack of the tests (below)
 )
 
 # install only what is missing (apt-get update first, as a fresh machine has no lists)
@@ -28,6 +29,16 @@ if [ ${#missing[@]} -gt 0 ]; then
   [ "$(id -u)" -ne 0 ] && SUDO="sudo"
   $SUDO apt-get update -q
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+# .venv/: gymnasium, minari, gymnasium-robotics, mujoco, h5py and numpy at the versions of
+# python/requirements-test.txt, for the tests that meet cfgail in a Python user's stack (made
+# again when the requirements change)
+if ! cmp -s python/requirements-test.txt .venv/requirements-test.txt 2>/dev/null; then
+  rm -rf .venv
+  /usr/bin/python3 -m venv .venv
+  .venv/bin/pip install -q --disable-pip-version-check -r python/requirements-test.txt
+  cp python/requirements-test.txt .venv/requirements-test.txt
 fi
 
 # configure and build (Release, Ninja, at most two jobs: a LibTorch unit needs > 1 GB)

@@ -199,7 +199,6 @@ void Ddpg::UpdateTargets() {
 
 torch::nn::Sequential Ddpg::Actor() const { return impl_->actor; }
 torch::nn::Sequential Ddpg::Critic() const { return impl_->critic; }
-torch::nn::Sequential Ddpg::ActorTarget() const { return impl_->actor_target; }
 torch::nn::Sequential Ddpg::CriticTarget() const { return impl_->critic_target; }
 
 std::vector<torch::Tensor> Ddpg::Parameters() const {

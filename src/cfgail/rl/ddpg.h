@@ -106,7 +106,6 @@ class Ddpg {
   // the networks (shared handles): actor ends in tanh, critic takes concat(critic_in, action)
   torch::nn::Sequential Actor() const;
   torch::nn::Sequential Critic() const;
-  torch::nn::Sequential ActorTarget() const;
   torch::nn::Sequential CriticTarget() const;
   // every parameter of the four networks, in a fixed order
   std::vector<torch::Tensor> Parameters() const;
