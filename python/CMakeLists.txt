@@ -11,3 +11,4 @@ set_target_properties(cfgail_python PROPERTIES OUTPUT_NAME _cfgail
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/cfgail
                       JOB_POOL_COMPILE heavy)
 configure_file(cfgail/__init__.py ${CMAKE_BINARY_DIR}/python/cfgail/__init__.py COPYONLY)
+configure_file(cfgail/gymnasium_env.py ${CMAKE_BINARY_DIR}/python/cfgail/gymnasium_env.py COPYONLY)

@@ -7,8 +7,10 @@ Minari-layout datasets and trained policies of cfgail run directories.
     expert = cfgail.expert(env)
     obs, reward, terminated, truncated, info = env.step(expert.act(obs))
 
-Gymnasium is not imported: spaces are duck-typed Box and Dict with Gymnasium's fields (shape,
-low, high, dtype; spaces). Bad input (a task name, an action's shape, a NaN) raises ValueError.
+make()'s spaces are duck-typed Box and Dict with Gymnasium's fields (shape, low, high, dtype;
+spaces), so that cfgail needs no Gymnasium. Where Gymnasium is installed, importing cfgail
+registers gymnasium.make("cfgail/FetchPush-v0") and the other tasks, with real gymnasium.spaces
+(cfgail/gymnasium_env.py). Bad input (a task name, an action's shape, a NaN) raises ValueError.
 """
 import numpy as np
 
@@ -119,3 +121,13 @@ class Env(_cfgail.Env):
 def make(name):
     """The task `name` (one of env_names()) as an Env; ValueError for another name."""
     return Env(name)
+
+
+# with Gymnasium installed: gymnasium.make("cfgail/FetchPush-v0") and the other tasks
+try:
+    import gymnasium as _gymnasium  # noqa: F401
+except ImportError:
+    pass
+else:
+    from . import gymnasium_env as _gymnasium_env
+    _gymnasium_env.register()

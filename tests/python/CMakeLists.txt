@@ -3,9 +3,9 @@ add_test(NAME PythonModuleTest.MatchesTheCommandLine
          COMMAND ${CFGAIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/module_test.py $<TARGET_FILE:cfgail>)
 set_tests_properties(PythonModuleTest.MatchesTheCommandLine PROPERTIES
                      LABELS env TIMEOUT 300 ENVIRONMENT PYTHONPATH=${CMAKE_BINARY_DIR}/python)
-# the module beside the real Minari, in the pinned .venv that scripts/setup.sh makes
-add_test(NAME PythonStackTest.MinariLoadsACfgailDataset
-         COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/minari_test.py
+# the module beside the real Gymnasium and Minari, in the pinned .venv that scripts/setup.sh makes
+add_test(NAME PythonStackTest.GymnasiumEnvsAndMinariDatasets
+         COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/stack_test.py
                  $<TARGET_FILE:cfgail>)
-set_tests_properties(PythonStackTest.MinariLoadsACfgailDataset PROPERTIES
+set_tests_properties(PythonStackTest.GymnasiumEnvsAndMinariDatasets PROPERTIES
                      LABELS env TIMEOUT 300 ENVIRONMENT PYTHONPATH=${CMAKE_BINARY_DIR}/python)

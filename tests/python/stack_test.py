@@ -1,0 +1,121 @@
+"""cfgail in a Python user's own stack (the pinned .venv of scripts/setup.sh):
+- Minari: a dataset that `cfgail demos` writes, placed under MINARI_DATASETS_PATH at the path its
+  metadata's dataset_id names, loads with Minari's own `minari.load_dataset`, and every array
+  equals what cfgail reads (observations, actions, rewards, terminations, truncations,
+  infos["success"]), with the episode and step counts and the env spec;
+- Gymnasium: `gymnasium.make("cfgail/<task>-v0")` for the four tasks gives real gymnasium.spaces,
+  passes Gymnasium's env checker, truncates at 50 steps, computes what cfgail.make's env computes
+  for the same seed and actions, and works under the standard wrappers and a sync vector env.
+
+usage: .venv/bin/python stack_test.py CFGAIL_BINARY   (PYTHONPATH holds build/python)
+"""
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+import numpy as np
+
+import cfgail
+
+BINARY = None
+
+
+class MinariTest(unittest.TestCase):
+    def test_minari_loads_a_cfgail_dataset_as_cfgail_reads_it(self):
+        import minari  # the real one, at the pinned version
+
+        with tempfile.TemporaryDirectory(prefix="cfgail_minari_test_") as root:
+            ours = os.path.join(root, "push")
+            subprocess.run([BINARY, "demos", "--env", "FetchPush", "--episodes", "3", "--seed", "4",
+                            "--out", ours], check=True, capture_output=True)
+            with open(os.path.join(ours, "data", "metadata.json")) as f:
+                dataset_id = json.load(f)["dataset_id"]
+            store = os.path.join(root, "minari")
+            shutil.copytree(ours, os.path.join(store, *dataset_id.split("/")))
+            os.environ["MINARI_DATASETS_PATH"] = store
+            theirs = minari.load_dataset(dataset_id)
+            read = cfgail.read_dataset(ours)["episodes"]
+            self.assertEqual(theirs.total_episodes, 3)
+            self.assertEqual(theirs.total_steps, sum(len(e["actions"]) for e in read))
+            self.assertEqual(theirs.spec.env_spec.id, "FetchPush-v4")
+            self.assertEqual(theirs.spec.env_spec.max_episode_steps, 50)
+            episodes = list(theirs.iterate_episodes())
+            self.assertEqual(len(episodes), 3)
+            for i, (a, b) in enumerate(zip(episodes, read)):
+                for key in ("observation", "achieved_goal", "desired_goal"):
+                    np.testing.assert_array_equal(a.observations[key], b["observations"][key],
+                                                  err_msg=f"episode {i} {key}")
+                for key in ("actions", "rewards", "terminations", "truncations"):
+                    np.testing.assert_array_equal(getattr(a, key), b[key],
+                                                  err_msg=f"episode {i} {key}")
+                np.testing.assert_array_equal(a.infos["success"], b["infos"]["success"],
+                                              err_msg=f"episode {i} infos['success']")
+            # the spaces Minari rebuilds from the metadata hold the data
+            self.assertTrue(theirs.spec.action_space.contains(
+                episodes[0].actions[0].astype(theirs.spec.action_space.dtype)))
+            self.assertEqual(set(theirs.spec.observation_space.spaces),
+                             {"observation", "achieved_goal", "desired_goal"})
+
+
+class GymnasiumTest(unittest.TestCase):
+    def test_every_task_is_a_gymnasium_env(self):
+        import gymnasium
+        from gymnasium import spaces
+        from gymnasium.utils.env_checker import check_env
+
+        for task in cfgail.env_names():
+            env = gymnasium.make(f"cfgail/{task}-v0")
+            self.assertIsInstance(env.observation_space, spaces.Dict)
+            self.assertIsInstance(env.action_space, spaces.Box)
+            self.assertEqual(env.action_space.dtype, np.float32)
+            self.assertEqual(env.spec.max_episode_steps, 50)
+            check_env(env.unwrapped, skip_render_check=True)
+            # the same seed and actions: what cfgail.make's env computes, then the time limit
+            plain = cfgail.make(task)
+            obs, _ = env.reset(seed=11)
+            expected, _ = plain.reset(seed=11)
+            env.action_space.seed(5)
+            for t in range(50):
+                action = env.action_space.sample()
+                obs, reward, terminated, truncated, info = env.step(action)
+                expected, expected_reward, _, _, expected_info = plain.step(action)
+                for key in expected:
+                    np.testing.assert_array_equal(obs[key], expected[key], err_msg=f"{task} t={t}")
+                self.assertEqual(reward, expected_reward)
+                self.assertEqual(info["is_success"], expected_info["is_success"])
+                self.assertFalse(terminated)
+                self.assertEqual(truncated, t == 49, f"{task} t={t}")
+                self.assertEqual(env.unwrapped.compute_reward(
+                    obs["achieved_goal"], obs["desired_goal"], info), reward)
+
+    def test_wrappers_and_vector_envs(self):
+        import gymnasium
+
+        env = gymnasium.wrappers.RecordEpisodeStatistics(
+            gymnasium.wrappers.FlattenObservation(gymnasium.make("cfgail/FetchReach-v0")))
+        obs, _ = env.reset(seed=0)
+        self.assertEqual(obs.shape, (10 + 3 + 3,))
+        steps, done = 0, False
+        while not done:
+            obs, _, terminated, truncated, info = env.step(env.action_space.sample())
+            steps, done = steps + 1, terminated or truncated
+        self.assertEqual((steps, info["episode"]["l"]), (50, 50))
+        vector = gymnasium.make_vec("cfgail/FetchPush-v0", num_envs=2, vectorization_mode="sync")
+        obs, _ = vector.reset(seed=1)
+        obs, rewards, _, _, _ = vector.step(vector.action_space.sample())
+        self.assertEqual(obs["observation"].shape, (2, 25))
+        self.assertEqual(rewards.shape, (2,))
+        # a seeded env without further seeds repeats its episodes
+        a, b = gymnasium.make("cfgail/FetchSlide-v0"), gymnasium.make("cfgail/FetchSlide-v0")
+        a.reset(seed=3)
+        b.reset(seed=3)
+        np.testing.assert_array_equal(a.reset()[0]["desired_goal"], b.reset()[0]["desired_goal"])
+
+
+if __name__ == "__main__":
+    BINARY = os.path.abspath(sys.argv.pop(1))
+    unittest.main()
