@@ -55,5 +55,6 @@ def register():
     for task in TASKS:
         env_id = f"cfgail/{task}-v0"
         if env_id not in gymnasium.registry:
-            gymnasium.register(env_id, entry_point=FetchEnv, kwargs={"task": task},
+            gymnasium.register(env_id, entry_point="cfgail.gymnasium_env:FetchEnv",
+                               kwargs={"task": task},
                                max_episode_steps=make(task).max_episode_steps)

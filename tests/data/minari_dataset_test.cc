@@ -170,11 +170,25 @@ TEST(MinariDatasetTest, MetadataFollowsMinari) {
   EXPECT_EQ(env_spec["entry_point"], "gymnasium_robotics.envs.fetch.push:MujocoFetchPushEnv");
 }
 
+// without success flags (infos not recorded) success is the last step's sparse reward of 0
+TEST(MinariDatasetTest, FinalSuccessWithoutFlagsIsTheLastSparseReward) {
+  Episode e;
+  e.rewards = {-1.0, -1.0, 0.0};
+  EXPECT_TRUE(e.FinalSuccess());
+  e.rewards.back() = -1.0;
+  EXPECT_FALSE(e.FinalSuccess());
+  e.success = {0, 0, 0, 1};  // flags, where present, decide
+  EXPECT_TRUE(e.FinalSuccess());
+}
+
 TEST(MinariDatasetTest, EnvNamesMapToSpecIds) {
   EXPECT_EQ(EnvSpecId("FetchPickAndPlace"), "FetchPickAndPlace-v4");
   EXPECT_EQ(EnvNameFromSpecId("FetchSlide-v4"), "FetchSlide");
   EXPECT_EQ(EnvNameFromSpecId("FetchPush-v12"), "FetchPush");
   EXPECT_EQ(EnvNameFromSpecId("FetchPush"), "FetchPush");
+  // cfgail's own Gymnasium envs (a dataset Minari's DataCollector recorded around one)
+  EXPECT_EQ(EnvNameFromSpecId("cfgail/FetchReach-v0"), "FetchReach");
+  EXPECT_EQ(EnvNameFromSpecId("other/FetchReach-v0"), "other/FetchReach");
   const fs::path dir = FreshDir("env_id");
   WriteDataset(dir, MakeInfo(25), MakeEpisodes(25));
   EXPECT_EQ(ReadDataset(dir, "FetchPush-v4").info.env_name, "FetchPush");

@@ -5,7 +5,9 @@
   infos["success"]), with the episode and step counts and the env spec;
 - Gymnasium: `gymnasium.make("cfgail/<task>-v0")` for the four tasks gives real gymnasium.spaces,
   passes Gymnasium's env checker, truncates at 50 steps, computes what cfgail.make's env computes
-  for the same seed and actions, and works under the standard wrappers and a sync vector env.
+  for the same seed and actions, and works under the standard wrappers and a sync vector env;
+- Minari's DataCollector around `cfgail/FetchReach-v0` records a dataset that `cfgail inspect`
+  reads and `cfgail train --demos` trains on.
 
 usage: .venv/bin/python stack_test.py CFGAIL_BINARY   (PYTHONPATH holds build/python)
 """
@@ -59,6 +61,42 @@ class MinariTest(unittest.TestCase):
                 episodes[0].actions[0].astype(theirs.spec.action_space.dtype)))
             self.assertEqual(set(theirs.spec.observation_space.spaces),
                              {"observation", "achieved_goal", "desired_goal"})
+
+
+class DataCollectorTest(unittest.TestCase):
+    def test_a_dataset_minari_records_around_a_cfgail_env_trains(self):
+        import gymnasium
+        import minari
+
+        with tempfile.TemporaryDirectory(prefix="cfgail_collector_test_") as root:
+            os.environ["MINARI_DATASETS_PATH"] = root
+            # the scripted expert acting through Minari's DataCollector (infos not recorded: a
+            # Fetch reset's info has no is_success, which the collector refuses)
+            env = minari.DataCollector(gymnasium.make("cfgail/FetchReach-v0"))
+            expert = cfgail.expert(env.unwrapped._env)
+            for seed in range(3):
+                obs, _ = env.reset(seed=seed)
+                expert.reset()
+                done = False
+                while not done:
+                    obs, _, terminated, truncated, _ = env.step(expert.act(obs).astype(np.float32))
+                    done = terminated or truncated
+            env.create_dataset(dataset_id="cfgail/FetchReach/collected-v0",
+                               algorithm_name="scripted", author="stack_test")
+            dataset = os.path.join(root, "cfgail", "FetchReach", "collected-v0")
+            summary = json.loads(subprocess.run(
+                [BINARY, "inspect", dataset, "--env", "FetchReach", "--json"], check=True,
+                capture_output=True, text=True).stdout)
+            self.assertEqual((summary["episodes"], summary["steps"]), (3, 150))
+            self.assertEqual(summary["success_rate"], 1.0)  # from the last sparse reward
+            run = os.path.join(root, "run")
+            trained = subprocess.run(
+                [BINARY, "train", "--env", "FetchReach", "--method", "goalgail", "--demos", dataset,
+                 "--run", run, "--epochs", "1", "--set", "cycles=1", "--set", "updates_per_cycle=2",
+                 "--set", "test_episodes=1", "--quiet"], capture_output=True, text=True)
+            self.assertEqual(trained.returncode, 0, trained.stderr)
+            with open(os.path.join(run, "config.json")) as f:
+                self.assertEqual(json.load(f)["num_demos"], 3)
 
 
 class GymnasiumTest(unittest.TestCase):

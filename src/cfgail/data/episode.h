@@ -23,8 +23,11 @@ struct Episode {
   std::vector<uint8_t> success;        // [T+1], is_success of each observation
 
   int Steps() const { return static_cast<int>(rewards.size()); }
-  // is_success at the final observation
-  bool FinalSuccess() const { return !success.empty() && success.back() != 0; }
+  // is_success at the final observation; without success flags (a dataset recorded without its
+  // infos, e.g. by Minari's DataCollector) the last step's sparse Fetch reward, 0 at the goal
+  bool FinalSuccess() const {
+    return success.empty() ? !rewards.empty() && rewards.back() == 0.0 : success.back() != 0;
+  }
 };
 
 }  // namespace cfgail::data

@@ -36,7 +36,8 @@ struct Dataset {
 
 // The Gymnasium env-spec id of a task name: "FetchPush" -> "FetchPush-v4".
 std::string EnvSpecId(const std::string& env_name);
-// The task name of an env-spec id, dropping a "-v<N>" suffix: "FetchPush-v4" -> "FetchPush".
+// The task name of an env-spec id, dropping a "-v<N>" suffix and the namespace of cfgail's own
+// Gymnasium envs: "FetchPush-v4" and "cfgail/FetchPush-v0" -> "FetchPush".
 // A name without a version comes back unchanged.
 std::string EnvNameFromSpecId(const std::string& spec_id);
 

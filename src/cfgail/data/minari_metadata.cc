@@ -166,7 +166,8 @@ std::string Sha256FromJson(const Json& metadata, const std::string& where) {
 std::string EnvSpecId(const std::string& env_name) { return env_name + kSpecVersion; }
 
 std::string EnvNameFromSpecId(const std::string& spec_id) {
-  static const std::regex kVersioned("(.+)-v[0-9]+");
+  // "FetchPush-v4" (Gymnasium-Robotics) or "cfgail/FetchPush-v0" (cfgail's Gymnasium envs)
+  static const std::regex kVersioned("(?:cfgail/)?(.+)-v[0-9]+");
   std::smatch match;
   return std::regex_match(spec_id, match, kVersioned) ? match[1].str() : spec_id;
 }
