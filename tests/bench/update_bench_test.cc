@@ -51,7 +51,10 @@ TEST(UpdateBenchTest, RatesSplitsAndCyclePhases) {
       const Json& cycle = result.at("cycles").at(variant);
       EXPECT_GT(cycle.at("cycle_ms").get<double>(), 0.0) << variant;
       EXPECT_GT(cycle.at("limit_ratio").get<double>(), 0.0) << variant;
-      EXPECT_LT(cycle.at("limit_ratio").get<double>(), 1.5) << variant;
+      // the cycle and its products alone are timed at different moments, so load on the other
+      // core moves their ratio (1.77 measured beside two training runs and a test suite): this
+      // bound catches a limit in the wrong units or of the wrong products, not a slow machine
+      EXPECT_LT(cycle.at("limit_ratio").get<double>(), 3.0) << variant;
       for (const char* phase : phases) {
         const Json& row = cycle.at("phases").at(phase);
         EXPECT_GT(row.at("ms").get<double>(), 0.0) << variant << " " << phase;
