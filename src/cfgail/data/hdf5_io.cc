@@ -153,6 +153,9 @@ void CheckDeclaredSize(hid_t dataset, hid_t create_list, hid_t type,
     throw Error(what + ": declares " + ShapeString(shape) + " values (" + ShownBytes(declared) +
                 ") but stores " + ShownBytes(stored) + "; expected every value written");
   }
+  // the machine's limits are read (several /proc files) only for arrays that could matter
+  constexpr double kSmall = 64e6;
+  if (values * sizeof(double) <= kSmall) return;
   const AvailableMemory available = MemoryAvailable();
   if (values * sizeof(double) > available.bytes) {
     throw Error(what + ": " + ShapeString(shape) + " values need " +
