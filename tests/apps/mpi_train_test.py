@@ -129,9 +129,10 @@ def main():
         job.kill()
         sys.exit("a stopped rank hung the 2-rank job for 120 s")
     waited = time.time() - started
-    timeout_line = [l for l in err.splitlines() if "--mpi-timeout 5" in l]
-    if job.returncode == 0 or len(timeout_line) != 1 or "waited" not in timeout_line[0] \
-            or "cfgail train --resume " + stopped not in timeout_line[0]:
+    # rank 0's line; the stopped rank, continued by mpirun only to be ended, may say the same
+    timeout_lines = [l for l in err.splitlines() if "--mpi-timeout 5" in l]
+    if job.returncode == 0 or not any(l.startswith("cfgail: error: rank 0 waited") for l in timeout_lines) \
+            or not all("cfgail train --resume " + stopped in l for l in timeout_lines):
         sys.exit(f"a stopped rank did not end the job with one clear line (exit "
                  f"{job.returncode}):\n{err}")
     if os.path.exists(f"/proc/{rank1}") and open(f"/proc/{rank1}/stat").read().split()[2] != "Z":
