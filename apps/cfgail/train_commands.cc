@@ -28,6 +28,7 @@ struct TrainArgs {
   int stop_after = 0;
   double mpi_timeout_s = 600;
   bool quiet = false;
+  bool list_keys = false;
 };
 
 // the resolved config: defaults < the --config file's "preset" < the --config file < explicit
@@ -55,6 +56,38 @@ train::TrainConfig ResolveConfig(const TrainArgs& args, const CLI::App& cmd) {
   train::TrainConfig config = train::TrainConfig::FromJson(j);
   config.Validate();
   return config;
+}
+
+// every key of `config` as a --set assignment with its current value, then its help and values
+void PrintKeys(const train::TrainConfig& config) {
+  for (const KeyDoc& key : DescribeKeys(config)) {
+    std::printf("%s=%s\n    %s; %s\n", key.key.c_str(), key.value.c_str(), key.help.c_str(),
+                key.values.c_str());
+  }
+}
+
+// the Trainer of `--resume`: the run as its config.json says, only its epoch budget may change
+std::unique_ptr<train::Trainer> ResumeRun(const TrainArgs& args, const CLI::App& cmd,
+                                          const std::string& command_line, Collective* world) {
+  for (const char* flag : {"--env", "--method", "--seed", "--threads", "--run", "--demos",
+                           "--num-demos", "--config", "--preset", "--set", "--list-keys"}) {
+    if (cmd.count(flag) > 0) {
+      throw Error(std::string("--resume continues ") + args.resume + " as its config.json says; " +
+                  flag + " would change the run (only --epochs, --stop-after, --quiet and "
+                  "--mpi-timeout apply)");
+    }
+  }
+  if (cmd.count("--epochs") > 0 && args.epochs <= 0) {
+    throw Error("--epochs must be a positive integer, got " + std::to_string(args.epochs));
+  }
+  auto trainer = train::Trainer::Resume(args.resume, cmd.count("--epochs") ? args.epochs : 0, world);
+  const std::string warning = trainer->RecordResume(command_line);
+  if (!warning.empty()) std::fprintf(stderr, "cfgail train: warning: %s\n", warning.c_str());
+  if (RankOf(world) == 0) {
+    std::fprintf(stderr, "resuming %s at epoch %d of %d\n", args.resume.c_str(),
+                 trainer->EpochsDone(), trainer->Config().epochs);
+  }
+  return trainer;
 }
 
 }  // namespace
@@ -102,7 +135,11 @@ void AddTrainCommand(CLI::App& app, const std::string& command_line) {
                   "last checkpoint. 0: wait for ever")
       ->check(CLI::Range(0.0, 1e7))
       ->capture_default_str();
+  cmd->add_flag("--list-keys", args->list_keys,
+                "Print every config key as KEY=VALUE (its value in the config the other flags give;\n"
+                "each is a --set argument), with its help and the values it takes, then exit");
   cmd->callback([args, cmd, command_line] {
+    if (args->list_keys && args->resume.empty()) return PrintKeys(ResolveConfig(*args, *cmd));
     // under mpirun: one run over all ranks, rank 0 writing the run directory and the output
     const std::unique_ptr<train::MpiWorld> mpi = train::MpiWorld::JoinIfLaunched(args->mpi_timeout_s);
     Collective* world = mpi ? mpi->ForTraining() : nullptr;
@@ -110,27 +147,9 @@ void AddTrainCommand(CLI::App& app, const std::string& command_line) {
     std::unique_ptr<train::Trainer> trainer;
     std::filesystem::path run_dir;
     if (!args->resume.empty()) {
-      // a resume continues the run as configured: only its epoch budget may change
-      for (const char* flag : {"--env", "--method", "--seed", "--threads", "--run", "--demos",
-                               "--num-demos", "--config", "--preset", "--set"}) {
-        if (cmd->count(flag) > 0) {
-          throw Error(std::string("--resume continues ") + args->resume + " as its config.json says; " +
-                      flag + " would change the run (only --epochs, --stop-after, --quiet and "
-                      "--mpi-timeout apply)");
-        }
-      }
-      if (cmd->count("--epochs") > 0 && args->epochs <= 0) {
-        throw Error("--epochs must be a positive integer, got " + std::to_string(args->epochs));
-      }
       run_dir = args->resume;
       if (mpi) mpi->SetResumeHint("cfgail train --resume " + run_dir.string());
-      trainer = train::Trainer::Resume(run_dir, cmd->count("--epochs") ? args->epochs : 0, world);
-      const std::string warning = trainer->RecordResume(command_line);
-      if (!warning.empty()) std::fprintf(stderr, "cfgail train: warning: %s\n", warning.c_str());
-      if (rank0) {
-        std::fprintf(stderr, "resuming %s at epoch %d of %d\n", run_dir.c_str(),
-                     trainer->EpochsDone(), trainer->Config().epochs);
-      }
+      trainer = ResumeRun(*args, *cmd, command_line, world);
     } else {
       const train::TrainConfig config = ResolveConfig(*args, *cmd);
       run_dir = args->run.empty() ? std::filesystem::path("runs") /

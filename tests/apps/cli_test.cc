@@ -93,6 +93,37 @@ TEST(CliTest, BadInputIsAClearError) {
   ExpectFailure("bench nothing", "nothing");
 }
 
+// "a.b": leaf of `j` for every nested key, as --list-keys names them
+void LeafKeys(const Json& j, const std::string& prefix, std::vector<std::string>& out) {
+  for (const auto& [key, value] : j.items()) {
+    if (value.is_object()) {
+      LeafKeys(value, prefix + key + ".", out);
+    } else {
+      out.push_back(prefix + key);
+    }
+  }
+}
+
+// --list-keys names every key of a run's config.json, as a --set assignment with the value the
+// other flags give, starts nothing and refuses --resume
+TEST(CliTest, ListKeysNamesEveryConfigKeyWithItsValue) {
+  const Result r = RunCli("train --list-keys --preset goalgail-authors --set ddpg.gamma=0.9");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string output = "\n" + r.output;
+  std::vector<std::string> keys;
+  LeafKeys(train::TrainConfig().ToJson(), "", keys);
+  EXPECT_GE(keys.size(), 60u);
+  for (const std::string& key : keys) {
+    EXPECT_NE(output.find("\n" + key + "="), std::string::npos) << key;
+  }
+  EXPECT_NE(output.find("\nddpg.gamma=0.9\n    discount factor; a number in (0, 1)\n"),
+            std::string::npos) << r.output;
+  EXPECT_NE(output.find("\nsuccess_reward=1.0\n"), std::string::npos);  // the preset's
+  EXPECT_NE(output.find("\ncycle_order=\"policy-then-d\"\n"), std::string::npos);
+  EXPECT_EQ(output.find("\nrun "), std::string::npos);  // nothing started
+  ExpectFailure("train --list-keys --resume nowhere", "--list-keys would change the run");
+}
+
 TEST(CliTest, TrainWithAPreset) {
   // --preset writes its keys and name into config.json, --set overrides one of them; a --config
   // file that names the preset applies it under the file's own keys

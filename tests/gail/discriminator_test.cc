@@ -67,9 +67,9 @@ TEST_F(DiscriminatorTest, ConfigErrorsNameTheKey) {
   EXPECT_NE(message({{"hidden", Json::array()}}).find("hidden"), std::string::npos);
   EXPECT_NE(message({{"grad_penalty", -0.5}}).find("grad_penalty"), std::string::npos);
   EXPECT_NE(message({{"reward_clip", 0.0}}).find("reward_clip"), std::string::npos);
-  EXPECT_NE(message({{"relabel_p", 1.5}}).find("relabel_p must be in [0, 1], got 1.5"),
+  EXPECT_NE(message({{"relabel_p", 1.5}}).find("relabel_p' must be in [0, 1], got 1.5"),
             std::string::npos);
-  EXPECT_NE(message({{"mismatch_p", -0.1}}).find("mismatch_p must be in [0, 1], got -0.1"),
+  EXPECT_NE(message({{"mismatch_p", -0.1}}).find("mismatch_p' must be in [0, 1], got -0.1"),
             std::string::npos);
   DiscriminatorConfig bad;
   bad.batch_size = 0;

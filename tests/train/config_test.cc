@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "cfgail/core/error.h"
 
 namespace cfgail::train {
@@ -134,6 +136,43 @@ TEST(TrainConfigTest, TopLevelCounterfactualKeysAreTheScms) {
   EXPECT_DOUBLE_EQ(c.ToJson()["scm"]["cf_sigma"].get<double>(), 0.1);
   ExpectErrorMentions([] { TrainConfig::FromJson({{"cf_sigma", 0.1}, {"scm", {{"cf_sigma", 0.2}}}}); },
                       "'cf_sigma' and 'scm.cf_sigma' both given");
+}
+
+// every member of every config struct is in its Fields list (so saved, read, checked and listed)
+TEST(TrainConfigTest, EveryMemberIsAField) {
+  EXPECT_EQ(CountMembers<TrainConfig>(), CountFields<TrainConfig>());
+  EXPECT_EQ(CountMembers<rl::DdpgConfig>(), CountFields<rl::DdpgConfig>());
+  EXPECT_EQ(CountMembers<gail::DiscriminatorConfig>(), CountFields<gail::DiscriminatorConfig>());
+  EXPECT_EQ(CountMembers<scm::ScmConfig>(), CountFields<scm::ScmConfig>());
+  EXPECT_EQ(CountMembers<nn::NormaliserConfig>(), CountFields<nn::NormaliserConfig>());
+}
+
+// a value just outside a declared range: at the open or closed end, below or above
+Json OutsideOf(const Bounds& b, bool integer) {
+  const double step = integer ? 1.0 : 0.5;
+  const double value = std::isfinite(b.lo) ? (b.lo_open ? b.lo : b.lo - step)
+                                           : (b.hi_open ? b.hi : b.hi + step);
+  return integer ? Json(static_cast<int64_t>(value)) : Json(value);
+}
+
+// each key's declared range is what Validate enforces, by the key's name; every key has help
+TEST(TrainConfigTest, EveryDeclaredRangeIsEnforced) {
+  int ranged = 0;
+  for (const KeyDoc& key : DescribeKeys(TrainConfig{})) {
+    EXPECT_FALSE(key.help.empty()) << key.key;
+    if (key.range.empty()) continue;
+    ++ranged;
+    const bool list = key.values.rfind("a list", 0) == 0;
+    const bool integer = key.values.find("integer") != std::string::npos;
+    const Json outside = OutsideOf(ParseBounds(key.range), integer);
+    Json j = Json::object();
+    ApplyOverride(j, key.key + "=" + (list ? Json::array({outside}) : outside).dump());
+    ExpectErrorMentions([&j] { TrainConfig::FromJson(j).Validate(); },
+                        "'" + key.key + (list ? "[0]'" : "'") + " must be");
+  }
+  EXPECT_GE(ranged, 40);
+  ExpectErrorMentions([] { TrainConfig::FromJson({{"ddpg", {{"hidden", Json::array()}}}}).Validate(); },
+                      "'ddpg.hidden' must be a list of at least 1 value(s), got []");
 }
 
 }  // namespace

@@ -86,8 +86,8 @@ TEST(PresetTest, NewKeysAreValidated) {
            {"cycle_order=random", "one of d-then-policy, policy-then-d"},
            {"discriminator.activation=gelu", "one of relu, tanh"},
            {"discriminator.policy_goals=mine", "one of relabelled, own"},
-           {"discriminator.reward_eps=1", "reward_eps must be in [0, 1)"},
-           {"discriminator.action_noise=-0.1", "action_noise must be >= 0"}}) {
+           {"discriminator.reward_eps=1", "reward_eps' must be in [0, 1)"},
+           {"discriminator.action_noise=-0.1", "action_noise' must be >= 0"}}) {
     Json j = TinyConfig("goalgail").ToJson();
     ApplyOverride(j, assignment);
     ExpectError([&] { TrainConfig::FromJson(j).Validate(); }, {part});

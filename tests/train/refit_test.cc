@@ -141,7 +141,7 @@ TEST(RefitErrorsTest, BadRefitsAreClearErrors) {
   o.overrides = {"cf_sigma=0.1"};
   ExpectError(refit(o), "discriminator.<key> only, got 'cf_sigma=0.1'");
   o.overrides = {"discriminator.relabel_p=2"};
-  ExpectError(refit(o), "relabel_p must be in [0, 1], got 2");
+  ExpectError(refit(o), "relabel_p' must be in [0, 1], got 2");
   o.overrides = {"discriminator.no_such_key=1"};
   ExpectError(refit(o), "no_such_key");
   o = options;

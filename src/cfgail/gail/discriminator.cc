@@ -17,30 +17,7 @@ const char* const kWhere = "discriminator config";
 
 }  // namespace
 
-void DiscriminatorConfig::Validate() const {
-  const auto fail = [](const std::string& what) { throw Error(std::string(kWhere) + ": " + what); };
-  if (hidden.empty()) fail("hidden must list at least one layer width");
-  for (int width : hidden) {
-    if (width <= 0) fail("hidden widths must be positive, got " + std::to_string(width));
-  }
-  if (!(lr > 0.0)) fail("lr must be > 0, got " + Json(lr).dump());
-  if (batch_size <= 0) fail("batch_size must be > 0, got " + std::to_string(batch_size));
-  if (updates_per_cycle < 0) {
-    fail("updates_per_cycle must be >= 0, got " + std::to_string(updates_per_cycle));
-  }
-  if (!(grad_penalty >= 0.0)) fail("grad_penalty must be >= 0, got " + Json(grad_penalty).dump());
-  if (!(reward_clip > 0.0)) fail("reward_clip must be > 0, got " + Json(reward_clip).dump());
-  if (!(reward_eps >= 0.0 && reward_eps < 1.0)) {
-    fail("reward_eps must be in [0, 1), got " + Json(reward_eps).dump());
-  }
-  if (!(action_noise >= 0.0)) fail("action_noise must be >= 0, got " + Json(action_noise).dump());
-  if (!(relabel_p >= 0.0 && relabel_p <= 1.0)) {
-    fail("relabel_p must be in [0, 1], got " + Json(relabel_p).dump());
-  }
-  if (!(mismatch_p >= 0.0 && mismatch_p <= 1.0)) {
-    fail("mismatch_p must be in [0, 1], got " + Json(mismatch_p).dump());
-  }
-}
+void DiscriminatorConfig::Validate() const { CheckFieldRanges(*this, kWhere); }
 
 Json DiscriminatorConfig::ToJson() const { return ConfigToJson(*this); }
 

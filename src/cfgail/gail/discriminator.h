@@ -47,12 +47,24 @@ struct DiscriminatorConfig {
 
   template <typename Self, typename Visit>
   static void Fields(Self& c, Visit&& visit) {
-    visit("hidden", c.hidden), visit("activation", c.activation), visit("lr", c.lr);
-    visit("batch_size", c.batch_size), visit("updates_per_cycle", c.updates_per_cycle);
-    visit("grad_penalty", c.grad_penalty), visit("reward_clip", c.reward_clip);
-    visit("reward_eps", c.reward_eps), visit("relabel_p", c.relabel_p);
-    visit("policy_goals", c.policy_goals), visit("action_noise", c.action_noise);
-    visit("mismatch_p", c.mismatch_p), visit("bf16_matmul", c.bf16_matmul);
+    visit("hidden", c.hidden, {"[1, 1048576]", "hidden-layer widths of D", 1});
+    visit("activation", c.activation, {"", "activation between D's hidden layers"});
+    visit("lr", c.lr, {"(0, inf)", "Adam learning rate of D"});
+    visit("batch_size", c.batch_size, {"[1, 1048576]", "rows of each side of a D batch"});
+    visit("updates_per_cycle", c.updates_per_cycle, {"[0, 1000000]", "D updates per cycle"});
+    visit("grad_penalty", c.grad_penalty,
+          {"[0, inf)", "lambda of the gradient penalty on expert/policy interpolates (0: off)"});
+    visit("reward_clip", c.reward_clip, {"(0, inf)", "|r| clip of the log transforms of D"});
+    visit("reward_eps", c.reward_eps,
+          {"[0, 1)", "eps inside the log transforms, log(D + eps) (0: exact logs)"});
+    visit("relabel_p", c.relabel_p, {"[0, 1]", "HER 'future' share of the goals of D's expert rows"});
+    visit("policy_goals", c.policy_goals,
+          {"", "goals of D's policy rows: relabelled as the expert's, or each row's own"});
+    visit("action_noise", c.action_noise,
+          {"[0, inf)", "std of Gaussian noise on the actions of both sides of D (0: none)"});
+    visit("mismatch_p", c.mismatch_p,
+          {"[0, 1]", "share of expert rows also on D's policy side with another row's goal"});
+    visit("bf16_matmul", c.bf16_matmul, {"", "D's hidden-layer products in bfloat16"});
   }
 
   void Validate() const;

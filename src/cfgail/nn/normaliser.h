@@ -18,7 +18,9 @@ struct NormaliserConfig {
 
   template <typename Self, typename Visit>
   static void Fields(Self& c, Visit&& visit) {
-    visit("eps", c.eps), visit("clip_raw", c.clip_raw), visit("clip_range", c.clip_range);
+    visit("eps", c.eps, {"(0, inf)", "floor of the std of observations and goals"});
+    visit("clip_raw", c.clip_raw, {"(0, inf)", "raw values are clipped to +-clip_raw first"});
+    visit("clip_range", c.clip_range, {"(0, inf)", "normalised values are clipped to +-clip_range"});
   }
 };
 

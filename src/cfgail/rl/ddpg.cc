@@ -2,7 +2,6 @@
 
 #include <ATen/CPUGeneratorImpl.h>
 
-
 #include "cfgail/core/error.h"
 #include "cfgail/core/phase_times.h"
 #include "cfgail/nn/archive.h"
@@ -10,31 +9,12 @@
 #include "cfgail/nn/mlp.h"
 
 namespace cfgail::rl {
-namespace {
-
-// bad `key` of the ddpg config
-[[noreturn]] void Bad(const std::string& key, const std::string& expected) {
-  throw Error("ddpg config: key '" + key + "' " + expected);
-}
-
-}  // namespace
 
 void DdpgConfig::Validate() const {
-  if (hidden.empty()) Bad("hidden", "must list at least one width");
-  for (int width : hidden) {
-    if (width <= 0) Bad("hidden", "widths must be positive, got " + std::to_string(width));
-  }
-  if (!(actor_lr > 0.0)) Bad("actor_lr", "must be > 0, got " + std::to_string(actor_lr));
-  if (!(critic_lr > 0.0)) Bad("critic_lr", "must be > 0, got " + std::to_string(critic_lr));
-  if (!(polyak >= 0.0 && polyak <= 1.0)) {
-    Bad("polyak", "must be in [0, 1], got " + std::to_string(polyak));
-  }
-  if (!(gamma > 0.0 && gamma < 1.0))
-    Bad("gamma", "must be in (0, 1), got " + std::to_string(gamma));
-  if (!(action_l2 >= 0.0)) Bad("action_l2", "must be >= 0, got " + std::to_string(action_l2));
-  if (!(bc_weight >= 0.0)) Bad("bc_weight", "must be >= 0, got " + std::to_string(bc_weight));
+  CheckFieldRanges(*this, "ddpg config");
   if (clip_target && clip_target_low > clip_target_high) {
-    Bad("clip_target_low", "must be <= clip_target_high, got " + std::to_string(clip_target_low));
+    throw Error("ddpg config: 'clip_target_low' must be <= clip_target_high, got " +
+                Json(clip_target_low).dump() + " > " + Json(clip_target_high).dump());
   }
 }
 

@@ -35,11 +35,19 @@ struct DdpgConfig {
 
   template <typename Self, typename Visit>
   static void Fields(Self& c, Visit&& visit) {
-    visit("hidden", c.hidden), visit("actor_lr", c.actor_lr), visit("critic_lr", c.critic_lr);
-    visit("polyak", c.polyak), visit("gamma", c.gamma), visit("action_l2", c.action_l2);
-    visit("clip_target", c.clip_target), visit("clip_target_low", c.clip_target_low);
-    visit("clip_target_high", c.clip_target_high), visit("bc_weight", c.bc_weight);
-    visit("bf16_matmul", c.bf16_matmul);
+    visit("hidden", c.hidden, {"[1, 1048576]", "hidden-layer widths of actor and critic", 1});
+    visit("actor_lr", c.actor_lr, {"(0, inf)", "Adam learning rate of the actor"});
+    visit("critic_lr", c.critic_lr, {"(0, inf)", "Adam learning rate of the critic"});
+    visit("polyak", c.polyak, {"[0, 1]", "target = polyak * target + (1 - polyak) * online"});
+    visit("gamma", c.gamma, {"(0, 1)", "discount factor"});
+    visit("action_l2", c.action_l2, {"[0, inf)", "weight of mean(pi^2) in the actor loss"});
+    visit("clip_target", c.clip_target, {"", "clip the critic's target y to [low, high] / (1 - gamma)"});
+    visit("clip_target_low", c.clip_target_low,
+          {"", "lower clip of y in units of the horizon 1 / (1 - gamma)"});
+    visit("clip_target_high", c.clip_target_high,
+          {"", "upper clip of y in units of the horizon 1 / (1 - gamma)"});
+    visit("bc_weight", c.bc_weight, {"[0, inf)", "weight of behaviour cloning on expert data (0: off)"});
+    visit("bf16_matmul", c.bf16_matmul, {"", "hidden-layer products of the updates in bfloat16"});
   }
 
   void Validate() const;  // throws Error on a bad value

@@ -18,28 +18,7 @@ const char* const kWhere = "scm config";
 
 }  // namespace
 
-void ScmConfig::Validate() const {
-  const auto fail = [](const std::string& what) { throw Error(std::string(kWhere) + ": " + what); };
-  if (u_dim <= 0) fail("u_dim must be > 0, got " + std::to_string(u_dim));
-  if (m_dim <= 0) fail("m_dim must be > 0, got " + std::to_string(m_dim));
-  if (hidden.empty()) fail("hidden must list at least one layer width");
-  for (int width : hidden) {
-    if (width <= 0) fail("hidden widths must be positive, got " + std::to_string(width));
-  }
-  if (!(lr > 0.0)) fail("lr must be > 0, got " + Json(lr).dump());
-  if (!(kl_weight >= 0.0)) fail("kl_weight must be >= 0, got " + Json(kl_weight).dump());
-  if (batch_size <= 0) fail("batch_size must be > 0, got " + std::to_string(batch_size));
-  if (pretrain_iterations < 0) {
-    fail("pretrain_iterations must be >= 0, got " + std::to_string(pretrain_iterations));
-  }
-  if (updates_per_cycle < 0) {
-    fail("updates_per_cycle must be >= 0, got " + std::to_string(updates_per_cycle));
-  }
-  if (!(cf_sigma >= 0.0)) fail("cf_sigma must be >= 0, got " + Json(cf_sigma).dump());
-  if (!(cf_per_sample > 0.0 && cf_per_sample <= 64.0)) {
-    fail("cf_per_sample must be in (0, 64], got " + Json(cf_per_sample).dump());
-  }
-}
+void ScmConfig::Validate() const { CheckFieldRanges(*this, kWhere); }
 
 Json ScmConfig::ToJson() const { return ConfigToJson(*this); }
 

@@ -40,12 +40,21 @@ struct ScmConfig {
 
   template <typename Self, typename Visit>
   static void Fields(Self& c, Visit&& visit) {
-    visit("u_dim", c.u_dim), visit("m_dim", c.m_dim), visit("hidden", c.hidden);
-    visit("lr", c.lr), visit("kl_weight", c.kl_weight), visit("batch_size", c.batch_size);
-    visit("pretrain_iterations", c.pretrain_iterations);
-    visit("updates_per_cycle", c.updates_per_cycle), visit("cf_sigma", c.cf_sigma);
-    visit("cf_per_sample", c.cf_per_sample), visit("cf_source", c.cf_source);
-    visit("bf16_matmul", c.bf16_matmul);
+    visit("u_dim", c.u_dim, {"[1, 65536]", "size of the exogenous noise u"});
+    visit("m_dim", c.m_dim, {"[1, 65536]", "size of the motivator m"});
+    visit("hidden", c.hidden, {"[1, 1048576]", "encoder and decoder widths of both VAEs", 1});
+    visit("lr", c.lr, {"(0, inf)", "Adam learning rate of both VAEs"});
+    visit("kl_weight", c.kl_weight, {"[0, inf)", "weight of the KL term in eq. 4 and eq. 5"});
+    visit("batch_size", c.batch_size, {"[1, 1048576]", "rows of an SCM batch"});
+    visit("pretrain_iterations", c.pretrain_iterations,
+          {"[0, 100000000]", "SCM updates on the demos before training (Algorithm 1, n)"});
+    visit("updates_per_cycle", c.updates_per_cycle, {"[0, 1000000]", "SCM finetuning updates per cycle"});
+    visit("cf_sigma", c.cf_sigma, {"[0, inf)", "std (m) of the counterfactual goals g' ~ N(g, sigma^2)"});
+    visit("cf_per_sample", c.cf_per_sample,
+          {"(0, 64]", "counterfactual rows per source row on D's policy side"});
+    visit("cf_source", c.cf_source,
+          {"", "where counterfactuals start: the policy's rows (eq. 8) or the demos"});
+    visit("bf16_matmul", c.bf16_matmul, {"", "both VAEs' hidden-layer products in bfloat16"});
   }
 
   void Validate() const;

@@ -1,7 +1,5 @@
 #include "cfgail/train/config.h"
 
-#include <limits>
-
 #include "cfgail/core/error.h"
 #include "cfgail/env/goal_env.h"
 #include "cfgail/train/presets.h"
@@ -48,37 +46,14 @@ std::string MethodName(Method method) { return EnumName(method); }
 
 void TrainConfig::Validate() const {
   env::EnvIndex(env);  // throws for an unknown env name
-  // sizes: positive, and below bounds past which a run could not fit a machine's memory or time
-  auto count = [](const char* key, long value, long most) {
-    Require(value > 0 && value <= most, key, "an integer in [1, " + std::to_string(most) + "]",
-            value);
-  };
-  count("epochs", epochs, 1000000);
-  count("cycles", cycles, 1000000);
-  count("episodes_per_cycle", episodes_per_cycle, 100000);
-  count("updates_per_cycle", updates_per_cycle, 100000);
-  count("batch_size", batch_size, 1 << 20);
-  count("test_episodes", test_episodes, 1000000);
-  count("buffer_episodes", buffer_episodes, 1000000);
-  count("threads", threads, 256);
-  count("ranks", ranks, 1 << 16);
-  // the demos to record; a --demos dataset's count is the episodes it holds (a run of one with
-  // more than 100,000 must resume, evaluate and render too)
-  count("num_demos", num_demos, demos.empty() ? 100000 : std::numeric_limits<int>::max());
-  count("reward_samples", reward_samples, 1 << 20);
-  Require(noise_eps >= 0, "noise_eps", ">= 0", noise_eps);
-  Require(random_eps >= 0 && random_eps <= 1, "random_eps", "in [0, 1]", random_eps);
-  Require(future_p >= 0 && future_p <= 1, "future_p", "in [0, 1]", future_p);
-  Require(expert_mix >= 0 && expert_mix <= (1 << 20), "expert_mix", "in [0, 1048576]", expert_mix);
-  Require(success_reward >= 0, "success_reward", ">= 0", success_reward);
-  Require(d_reward_weight >= 0, "d_reward_weight", ">= 0", d_reward_weight);
+  // the demos to record (a --demos dataset's count is the episodes it holds)
+  Require(!demos.empty() || (num_demos >= 1 && num_demos <= 100000), "num_demos",
+          "an integer in [1, 100000] to record", num_demos);
+  CheckFieldRanges(*this, kWhere);
   if (!preset.empty()) CheckPreset(preset, method);
   for (int e : trajectory_epochs) {
-    Require(e >= 1 && e <= epochs, "trajectory_epochs", "epochs in [1, epochs]", e);
+    Require(e <= epochs, "trajectory_epochs", "epochs in [1, epochs]", e);
   }
-  Require(normaliser.eps > 0, "normaliser.eps", "> 0", normaliser.eps);
-  Require(normaliser.clip_raw > 0, "normaliser.clip_raw", "> 0", normaliser.clip_raw);
-  Require(normaliser.clip_range > 0, "normaliser.clip_range", "> 0", normaliser.clip_range);
   ddpg.Validate();
   discriminator.Validate();
   scm.Validate();

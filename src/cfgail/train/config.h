@@ -104,26 +104,46 @@ struct TrainConfig {
   gail::DiscriminatorConfig discriminator = GoalGailDiscriminator();
   scm::ScmConfig scm;
 
-  // every field once: ToJson and FromJson follow from this list
+  // every field once, with the values it takes and its help: ToJson, FromJson, the range checks
+  // of Validate and `cfgail train --list-keys` follow from this list
   template <typename Self, typename Visit>
   static void Fields(Self& c, Visit&& visit) {
-    visit("env", c.env), visit("method", c.method), visit("seed", c.seed);
-    visit("threads", c.threads), visit("ranks", c.ranks), visit("epochs", c.epochs);
-    visit("cycles", c.cycles);
-    visit("episodes_per_cycle", c.episodes_per_cycle);
-    visit("updates_per_cycle", c.updates_per_cycle), visit("batch_size", c.batch_size);
-    visit("test_episodes", c.test_episodes), visit("buffer_episodes", c.buffer_episodes);
-    visit("noise_eps", c.noise_eps), visit("random_eps", c.random_eps);
-    visit("future_p", c.future_p), visit("demos", c.demos), visit("num_demos", c.num_demos);
-    visit("reward", c.reward), visit("success_reward", c.success_reward);
-    visit("d_reward_weight", c.d_reward_weight), visit("target_clip", c.target_clip);
-    visit("expert_mix", c.expert_mix);
-    visit("stop_bootstrap_on_success", c.stop_bootstrap_on_success);
-    visit("cycle_order", c.cycle_order), visit("preset", c.preset);
-    visit("allow_emulated_bf16", c.allow_emulated_bf16);
-    visit("policy_input", c.policy_input), visit("reward_samples", c.reward_samples);
-    visit("trajectory_epochs", c.trajectory_epochs), visit("normaliser", c.normaliser);
-    visit("ddpg", c.ddpg), visit("discriminator", c.discriminator), visit("scm", c.scm);
+    visit("env", c.env, {"", "task: FetchReach, FetchPush, FetchPickAndPlace, FetchSlide"});
+    visit("method", c.method, {"", "her (DDPG + HER), goalgail (D as the reward) or the paper's"});
+    visit("seed", c.seed, {"", "the one seed of every RNG"});
+    visit("threads", c.threads, {"[1, 256]", "LibTorch threads of each process"});
+    visit("ranks", c.ranks, {"[1, 65536]", "MPI ranks of the run (set from mpirun -np)"});
+    visit("epochs", c.epochs, {"[1, 1000000]", "epochs of cycles, each ending in a test"});
+    visit("cycles", c.cycles, {"[1, 1000000]", "cycles per epoch (Algorithm 1's loop)"});
+    visit("episodes_per_cycle", c.episodes_per_cycle, {"[1, 100000]", "rollouts per cycle"});
+    visit("updates_per_cycle", c.updates_per_cycle, {"[1, 100000]", "DDPG updates per cycle"});
+    visit("batch_size", c.batch_size, {"[1, 1048576]", "transitions of a DDPG batch"});
+    visit("test_episodes", c.test_episodes, {"[1, 1000000]", "test episodes after each epoch"});
+    visit("buffer_episodes", c.buffer_episodes, {"[1, 1000000]", "episodes the replay buffer holds"});
+    visit("noise_eps", c.noise_eps, {"[0, inf)", "std of the Gaussian action noise (max action 1)"});
+    visit("random_eps", c.random_eps, {"[0, 1]", "probability of a uniformly random action"});
+    visit("future_p", c.future_p, {"[0, 1]", "HER 'future' share of relabelled DDPG goals"});
+    visit("demos", c.demos, {"", "demonstration dataset folder; empty: record num_demos"});
+    visit("num_demos", c.num_demos, {"[1, 2147483647]", "demonstrations (at most 100000 recorded)"});
+    visit("reward", c.reward, {"", "transform T of D in the reward: d, log-d, neg-log-1m-d"});
+    visit("success_reward", c.success_reward,
+          {"[0, inf)", "weight of the env's success signal in the reward (0: demos only)"});
+    visit("d_reward_weight", c.d_reward_weight, {"[0, inf)", "weight of T(D) in the reward"});
+    visit("target_clip", c.target_clip, {"", "clip of DDPG's target for the D-rewarded methods"});
+    visit("expert_mix", c.expert_mix, {"[0, 1048576]", "expert transitions added to each DDPG batch"});
+    visit("stop_bootstrap_on_success", c.stop_bootstrap_on_success,
+          {"", "y = r where the (relabelled) goal is reached"});
+    visit("cycle_order", c.cycle_order, {"", "order of the D and policy updates in a cycle"});
+    visit("preset", c.preset, {"", "the preset the run started with (cfgail train --help)"});
+    visit("allow_emulated_bf16", c.allow_emulated_bf16,
+          {"", "allow bf16 where the CPU emulates bfloat16 products (~22x slower)"});
+    visit("policy_input", c.policy_input, {"", "cf-goalgail's actor input: pi(s, g, m) or pi(m)"});
+    visit("reward_samples", c.reward_samples,
+          {"[1, 1048576]", "D samples per side and epoch in rewards/samples.csv.gz"});
+    visit("trajectory_epochs", c.trajectory_epochs,
+          {"[1, 1000000]", "epochs whose per-step D is written (empty: first, middle, last)"});
+    visit("normaliser", c.normaliser, {"", ""}), visit("ddpg", c.ddpg, {"", ""});
+    visit("discriminator", c.discriminator, {"", ""}), visit("scm", c.scm, {"", ""});
   }
 
   // Throws Error naming the key and the expected value.
