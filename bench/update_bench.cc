@@ -1,5 +1,5 @@
-// BenchUpdate: updates/s of one DDPG+HER update at batch 256 on one thread (float32 and bf16)
-// with the time split of its parts, beside the update's matrix products alone (its ceiling); one
+// BenchUpdate: updates/s of training's DDPG+HER update at batch 256 on one thread (float32 and
+// bf16) with the time split of its phases, beside the update's matrix products alone (its ceiling); one
 // whole training cycle of each method split into its phases, each beside its limit
 // (cycle_bench.cc); and the batch-1 actor inference time.
 #include <algorithm>
@@ -13,63 +13,25 @@
 #include "bench/bench.h"
 #include "bench/cycle_products.h"
 #include "bench/matmul_limits.h"
+#include "cfgail/core/phase_times.h"
 #include "cfgail/core/rng.h"
+#include "cfgail/data/episode.h"
 #include "cfgail/nn/blas.h"
 #include "cfgail/nn/mlp.h"
-#include "cfgail/nn/normaliser.h"
 #include "cfgail/rl/ddpg.h"
 #include "cfgail/rl/replay_buffer.h"
 #include "cfgail/train/config.h"
+#include "cfgail/train/methods.h"
+#include "cfgail/train/rollout.h"
 
 namespace cfgail::bench {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// FetchPush shapes and the baselines schedule: 40 batches of 256, then one target update
-constexpr int kObs = 25, kGoal = 3, kAction = 4, kHorizon = 50, kBatch = 256;
-constexpr int kUpdatesPerTargets = 40;
-
-// Times named phases of a repeated unit of work: Time(name, f) runs f and adds its duration to
-// the phase; EndRound(units) closes a repeat. Results are per unit, median over repeats, in ms.
-class PhaseTimer {
- public:
-  template <typename F>
-  auto Time(const std::string& phase, F&& f) {
-    const auto start = Clock::now();
-    struct Stop {
-      PhaseTimer* timer;
-      const std::string& phase;
-      Clock::time_point start;
-      ~Stop() {
-        timer->round_[phase] += std::chrono::duration<double>(Clock::now() - start).count();
-      }
-    } stop{this, phase, start};
-    return f();
-  }
-
-  void EndRound(long units) {
-    double total = 0.0;
-    for (const auto& [phase, seconds] : round_) {
-      rounds_[phase].push_back(1e3 * seconds / units);
-      total += seconds;
-    }
-    totals_.push_back(1e3 * total / units);
-    round_.clear();
-  }
-
-  Json SplitMs() const {
-    Json split = Json::object();
-    for (const auto& [phase, values] : rounds_) split[phase] = Median(values);
-    return split;
-  }
-  double TotalMs() const { return Median(totals_); }
-
- private:
-  std::map<std::string, double> round_;
-  std::map<std::string, std::vector<double>> rounds_;
-  std::vector<double> totals_;
-};
+// FetchPush shapes (the default config is the baselines schedule: 40 batches of 256, then one
+// target update)
+constexpr int kObs = 25, kGoal = 3, kAction = 4, kHorizon = 50;
 
 // median time of one call of `f` in microseconds: `repeats` rounds of `calls` calls
 double MedianCallUs(const std::function<void()>& f, int repeats, int calls) {
@@ -94,52 +56,66 @@ void FetchReward(const float* next_achieved, const float* goal, int n, float* re
   }
 }
 
-// a buffer of `episodes` random episodes of FetchPush shapes, and normalisers fitted to it
-struct RandomData {
-  explicit RandomData(int episodes) : buffer(kObs, kGoal, kAction, kHorizon, episodes, 1) {
-    Rng rng(7);
-    std::vector<float> obs((kHorizon + 1) * kObs), ag((kHorizon + 1) * kGoal);
-    std::vector<float> goals(kHorizon * kGoal), actions(kHorizon * kAction);
-    for (int e = 0; e < episodes; ++e) {
-      for (auto* v : {&obs, &ag, &goals, &actions}) {
-        for (float& x : *v) x = static_cast<float>(rng.Uniform(-1, 1));
-      }
-      buffer.StoreEpisode(obs.data(), ag.data(), goals.data(), actions.data());
-      obs_norm.Update(obs.data(), kHorizon + 1);
-      goal_norm.Update(goals.data(), kHorizon);
+// `episodes` random episodes of FetchPush shapes in `buffer`, each also added to the learner's
+// normalisers as training adds them (goals HER-relabelled)
+void FillRandom(train::Learner& learner, rl::ReplayBuffer& buffer, int episodes) {
+  Rng rng(7);
+  data::Episode e;
+  e.obs_dim = kObs, e.goal_dim = kGoal, e.action_dim = kAction;
+  e.observations.resize((kHorizon + 1) * kObs);
+  e.achieved_goals.resize((kHorizon + 1) * kGoal);
+  e.desired_goals.resize((kHorizon + 1) * kGoal);
+  e.actions.resize(kHorizon * kAction);
+  e.rewards.assign(kHorizon, -1.0);
+  for (int i = 0; i < episodes; ++i) {
+    for (auto* v : {&e.observations, &e.achieved_goals, &e.desired_goals, &e.actions}) {
+      for (double& x : *v) x = rng.Uniform(-1, 1);
     }
+    train::StoreEpisode(e, buffer);
+    learner.UpdateNormalisers(e, rng);
   }
-  rl::ReplayBuffer buffer;
-  nn::Normaliser obs_norm{kObs}, goal_norm{kGoal};
-};
+}
 
-// the 'her' row: sample + HER relabel, normalise into tensors, actor and critic steps, targets
-Json BenchHer(const BenchOptions& options, RandomData& data, rl::Ddpg& agent) {
-  PhaseTimer timer;
+// the 'her' rows: the policy update of training itself (Learner::UpdatePolicy: 40 batches of
+// sampling with HER relabelling, normalised rows, DDPG's actor and critic steps, then the
+// targets) on random FetchPush-shaped data, its time per update split into training's phases
+Json BenchHer(const BenchOptions& options, const rl::DdpgConfig& ddpg) {
+  train::TrainConfig config;
+  config.method = train::Method::kHer;
+  config.ddpg = ddpg;
+  const std::unique_ptr<train::Learner> learner =
+      train::MakeLearner(config, {kObs, kGoal, kAction}, FetchReward);
+  rl::ReplayBuffer buffer(kObs, kGoal, kAction, kHorizon, 1000, 1);
+  FillRandom(*learner, buffer, 1000);
   const double round_seconds = options.seconds / std::max(1, options.repeats);
+  std::vector<double> update_ms;
+  std::map<std::string, std::vector<double>> phase_ms;
   for (int r = 0; r < options.repeats; ++r) {
+    PhaseTimes times;
+    PhaseTimes* previous = InstallPhaseTimes(&times);
     long updates = 0;
     const auto start = Clock::now();
     while (updates == 0 ||
            std::chrono::duration<double>(Clock::now() - start).count() < round_seconds) {
-      for (int u = 0; u < kUpdatesPerTargets; ++u, ++updates) {
-        const auto transitions =
-            timer.Time("sampling", [&] { return data.buffer.Sample(kBatch, 0.8, FetchReward); });
-        const auto batch = timer.Time("batch_tensors", [&] {
-          return rl::MakeHerBatch(transitions, data.obs_norm, data.goal_norm);
-        });
-        rl::DdpgMetrics metrics;
-        timer.Time("actor", [&] { agent.StepActor(batch, metrics); });
-        timer.Time("critic", [&] { agent.StepCritic(batch, metrics); });
-      }
-      timer.Time("targets", [&] { agent.UpdateTargets(); });
+      learner->UpdatePolicy(buffer, nullptr);
+      updates += config.updates_per_cycle;
     }
-    timer.EndRound(updates);
+    const double wall_ms = 1e3 * std::chrono::duration<double>(Clock::now() - start).count();
+    InstallPhaseTimes(previous);
+    update_ms.push_back(wall_ms / updates);
+    double covered_ms = 0.0;
+    for (const auto& [phase, total] : times.Totals()) {
+      phase_ms[phase].push_back(1e3 * total.seconds / updates);
+      covered_ms += 1e3 * total.seconds;
+    }
+    phase_ms["other"].push_back((wall_ms - covered_ms) / updates);
   }
-  return Json{{"updates_per_s", 1e3 / timer.TotalMs()},
-              {"split_ms", timer.SplitMs()},
-              {"batch", kBatch},
-              {"targets_every", kUpdatesPerTargets}};
+  Json split = Json::object();
+  for (const auto& [phase, values] : phase_ms) split[phase] = Median(values);
+  return Json{{"updates_per_s", 1e3 / Median(update_ms)},
+              {"split_ms", split},
+              {"batch", config.batch_size},
+              {"targets_every", config.updates_per_cycle}};
 }
 
 // the 'matmul limit' rows: updates/s if an update were its matrix products only
@@ -147,8 +123,9 @@ Json BenchMatmulLimit(const BenchOptions& options, const rl::DdpgConfig& config)
   const NetShape actor = MakeNetShape(kObs + kGoal, config.hidden, kAction, config.bf16_matmul);
   const NetShape critic =
       MakeNetShape(kObs + kGoal + kAction, config.hidden, 1, config.bf16_matmul);
-  std::vector<Product> products = DdpgActorStep(actor, critic, kBatch);
-  const std::vector<Product> critic_step = DdpgCriticStep(actor, critic, kBatch);
+  const int batch = train::TrainConfig{}.batch_size;
+  std::vector<Product> products = DdpgActorStep(actor, critic, batch);
+  const std::vector<Product> critic_step = DdpgCriticStep(actor, critic, batch);
   products.insert(products.end(), critic_step.begin(), critic_step.end());
   ProductTimer timer(options.repeats, options.seconds / std::max(1, options.repeats) / 20);
   const double ms = 1e3 * timer.Seconds(products);
@@ -164,21 +141,18 @@ Json BenchUpdate(const BenchOptions& options) {
   // one thread, fixed seed, the baselines networks (3 x 256) on FetchPush shapes
   nn::SetNumThreads(1);
   torch::manual_seed(0);
-  RandomData data(1000);
-  rl::Ddpg agent(kObs + kGoal, kObs + kGoal, kAction, rl::DdpgConfig{});
   Json methods = Json::object();
   // the bf16 rows: where bfloat16 products are native, or when asked for (options.bf16)
   const nn::Bf16Products& path = nn::Bf16ProductPath();
   const bool with_bf16 = options.bf16 == "on" || (options.bf16 == "auto" && path.native);
-  methods["her"] = BenchHer(options, data, agent);
+  methods["her"] = BenchHer(options, rl::DdpgConfig{});
   methods["her matmul limit"] = BenchMatmulLimit(options, rl::DdpgConfig{});
   if (with_bf16) {
     // the same update with bfloat16 hidden-layer matmuls (ddpg.bf16_matmul), and its products
     // alone: the ceiling of each row
     rl::DdpgConfig bf16;
     bf16.bf16_matmul = true;
-    rl::Ddpg bf16_agent(kObs + kGoal, kObs + kGoal, kAction, bf16);
-    methods["her bf16"] = BenchHer(options, data, bf16_agent);
+    methods["her bf16"] = BenchHer(options, bf16);
     methods["her bf16 matmul limit"] = BenchMatmulLimit(options, bf16);
   }
   // whole cycles of each method split into their phases, in float32 (and with bf16=true)
@@ -190,6 +164,7 @@ Json BenchUpdate(const BenchOptions& options) {
     }
   }
   // batch-1 actor inference: the cached-weight ActOne and LibTorch's own forward
+  rl::Ddpg agent(kObs + kGoal, kObs + kGoal, kAction, rl::DdpgConfig{});
   std::vector<float> in(kObs + kGoal, 0.1f), out(kAction);
   const double act_one_us =
       MedianCallUs([&] { agent.ActOne(in.data(), out.data()); }, options.repeats, 2000);

@@ -19,7 +19,9 @@ TEST(UpdateBenchTest, RatesSplitsAndCyclePhases) {
   std::printf("%s\n", result.dump(2).c_str());
   const Json& her = result.at("methods").at("her");
   EXPECT_GT(her.at("updates_per_s").get<double>(), 0.0);
-  for (const char* phase : {"sampling", "batch_tensors", "actor", "critic", "targets"}) {
+  // training's own phases: the bench times the path training runs
+  for (const char* phase : {"policy/sampling", "policy/actor_inputs", "policy/reward", "ddpg/actor",
+                            "ddpg/critic", "ddpg/adam", "ddpg/targets"}) {
     EXPECT_GT(her.at("split_ms").at(phase).get<double>(), 0.0) << phase;
   }
   // the bf16 rows where bfloat16 products are native (--bf16 auto), else a reason in their place

@@ -260,36 +260,4 @@ void Ddpg::Load(const std::string& path) {
   impl_ = fresh;
 }
 
-DdpgBatch MakeHerBatch(const TransitionBatch& transitions, const nn::Normaliser& obs_norm,
-                       const nn::Normaliser& goal_norm) {
-  const int n = transitions.size;
-  const int obs_dim = obs_norm.Dim(), goal_dim = goal_norm.Dim();
-  const int in_dim = obs_dim + goal_dim;
-  TORCH_CHECK(transitions.obs.size() == static_cast<size_t>(n) * obs_dim &&
-                  transitions.goals.size() == static_cast<size_t>(n) * goal_dim,
-              "MakeHerBatch: normaliser dimensions do not match the transitions");
-  // normalised (s, g) and (s', g) rows written straight into the tensors
-  auto in = torch::empty({n, in_dim});
-  auto next_in = torch::empty({n, in_dim});
-  float* in_p = in.data_ptr<float>();
-  float* next_p = next_in.data_ptr<float>();
-  for (int i = 0; i < n; ++i) {
-    const long row = static_cast<long>(i) * in_dim;
-    obs_norm.Normalise(&transitions.obs[i * obs_dim], 1, in_p + row);
-    obs_norm.Normalise(&transitions.next_obs[i * obs_dim], 1, next_p + row);
-    goal_norm.Normalise(&transitions.goals[i * goal_dim], 1, in_p + row + obs_dim);
-    std::copy(in_p + row + obs_dim, in_p + row + in_dim, next_p + row + obs_dim);
-  }
-  DdpgBatch batch;
-  batch.actor_in = in;
-  batch.critic_in = in;
-  batch.next_actor_in = next_in;
-  batch.next_critic_in = next_in;
-  batch.actions = torch::from_blob(const_cast<float*>(transitions.actions.data()),
-                                   {n, static_cast<long>(transitions.actions.size() / n)})
-                      .clone();
-  batch.rewards = torch::from_blob(const_cast<float*>(transitions.rewards.data()), {n, 1}).clone();
-  return batch;
-}
-
 }  // namespace cfgail::rl

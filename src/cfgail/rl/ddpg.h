@@ -126,9 +126,4 @@ class Ddpg {
   DdpgConfig config_;
 };
 
-// The 'her' batch from sampled transitions: actor and critic inputs are both
-// (norm(s), norm(g)) [B, obs_dim + goal_dim], next inputs (norm(s'), norm(g)); no stop_bootstrap.
-DdpgBatch MakeHerBatch(const TransitionBatch& transitions, const nn::Normaliser& obs_norm,
-                       const nn::Normaliser& goal_norm);
-
 }  // namespace cfgail::rl
