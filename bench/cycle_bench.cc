@@ -32,8 +32,7 @@ bool IsEpochPhase(const std::string& phase) { return phase.rfind("epoch/", 0) ==
 // a temporary run directory, removed with this object
 struct TempRun {
   explicit TempRun(const std::string& name)
-      : dir(fs::temp_directory_path() /
-            ("cfgail-bench-" + std::to_string(getpid()) + "-" + name)) {
+      : dir(fs::temp_directory_path() / ("cfgail-bench-" + std::to_string(getpid()) + "-" + name)) {
     fs::remove_all(dir);
   }
   ~TempRun() {

@@ -25,7 +25,7 @@ std::map<std::string, std::vector<Product>> CycleProducts(const train::TrainConf
   using train::Method;
   const bool gail = c.method != Method::kHer, scm = c.method == Method::kCfGoalGail;
   const int sga = d.obs + d.goal + d.action;
-  const int actor_in = !scm ? d.obs + d.goal
+  const int actor_in = !scm                        ? d.obs + d.goal
                        : c.PolicyOnMotivatorOnly() ? c.scm.m_dim
                                                    : d.obs + d.goal + c.scm.m_dim;
   const bool bf16_ddpg = c.ddpg.bf16_matmul, bf16_d = c.discriminator.bf16_matmul,
@@ -79,7 +79,8 @@ std::map<std::string, std::vector<Product>> CycleProducts(const train::TrainConf
   if (!scm) return phases;
 
   // counterfactuals (eq. 6): e_u of the source rows, e_m with g', the actor on m'
-  AddForward(phases["cf/motivators"], u_enc, C, Ud), AddForward(phases["cf/motivators"], m_enc, C, Ud);
+  AddForward(phases["cf/motivators"], u_enc, C, Ud),
+      AddForward(phases["cf/motivators"], m_enc, C, Ud);
   AddForward(phases["cf/actions"], actor, C, Ud);
   // the SCM's alternating step (eq. 4 then eq. 5), u drawn from the updated encoder between them
   auto& update = phases["scm/update"];
@@ -87,7 +88,8 @@ std::map<std::string, std::vector<Product>> CycleProducts(const train::TrainConf
     const NetShape& enc = *vae;
     const NetShape& dec = vae == &u_enc ? u_dec : m_dec;
     AddForward(update, enc, Bs, Us), AddForward(update, dec, Bs, Us);
-    AddInputGrads(update, dec, Bs, /*to_input=*/true, Us), AddInputGrads(update, enc, Bs, false, Us);
+    AddInputGrads(update, dec, Bs, /*to_input=*/true, Us),
+        AddInputGrads(update, enc, Bs, false, Us);
     AddWeightGrads(update, dec, Bs, Us), AddWeightGrads(update, enc, Bs, Us);
   }
   AddForward(update, u_enc, Bs, Us);  // u ~ q^u from the updated encoder, whose mean is mu_u*'s e_u

@@ -1,11 +1,11 @@
 #include "bench/matmul_limits.h"
 
-#include "bench/bench.h"
-
 #include <torch/torch.h>
 
 #include <algorithm>
 #include <chrono>
+
+#include "bench/bench.h"
 
 namespace cfgail::bench {
 namespace {
@@ -72,7 +72,8 @@ double ProductTimer::ShapeSeconds(const Product& p) {
   const auto key = std::make_tuple(p.m, p.k, p.n, p.bf16);
   if (auto it = cache_.find(key); it != cache_.end()) return it->second;
   const auto dtype = p.bf16 ? torch::kBFloat16 : torch::kFloat32;
-  const torch::Tensor a = torch::randn({p.m, p.k}).to(dtype), b = torch::randn({p.k, p.n}).to(dtype);
+  const torch::Tensor a = torch::randn({p.m, p.k}).to(dtype),
+                      b = torch::randn({p.k, p.n}).to(dtype);
   torch::NoGradGuard no_grad;
   torch::mm(a, b);  // warm up
   // rounds of at least min_seconds each; the median call time

@@ -1,6 +1,6 @@
 // BenchUpdate: updates/s of training's DDPG+HER update at batch 256 on one thread (float32 and
-// bf16) with the time split of its phases, beside the update's matrix products alone (its ceiling); one
-// whole training cycle of each method split into its phases, each beside its limit
+// bf16) with the time split of its phases, beside the update's matrix products alone (its ceiling);
+// one whole training cycle of each method split into its phases, each beside its limit
 // (cycle_bench.cc); and the batch-1 actor inference time.
 #include <algorithm>
 #include <chrono>
@@ -160,7 +160,8 @@ Json BenchUpdate(const BenchOptions& options) {
   for (const std::string method : {"her", "goalgail", "cf-goalgail"}) {
     cycles[method] = BenchCycle(options, method, {});
     if (with_bf16) {
-      cycles[method + " bf16"] = BenchCycle(options, method, {"bf16=true", "allow_emulated_bf16=true"});
+      cycles[method + " bf16"] =
+          BenchCycle(options, method, {"bf16=true", "allow_emulated_bf16=true"});
     }
   }
   // batch-1 actor inference: the cached-weight ActOne and LibTorch's own forward
@@ -171,12 +172,9 @@ Json BenchUpdate(const BenchOptions& options) {
   const auto input = torch::full({1, kObs + kGoal}, 0.1f);
   torch::InferenceMode inference;
   const double act_torch_us = MedianCallUs([&] { agent.Act(input); }, options.repeats, 2000);
-  Json result = {{"methods", methods},
-                 {"cycles", cycles},
-                 {"act_one_us", act_one_us},
-                 {"act_torch_us", act_torch_us},
-                 {"blas_core", nn::BlasCore()},
-                 {"bf16_products", path.text}};
+  Json result = {{"methods", methods},          {"cycles", cycles},
+                 {"act_one_us", act_one_us},    {"act_torch_us", act_torch_us},
+                 {"blas_core", nn::BlasCore()}, {"bf16_products", path.text}};
   if (!with_bf16) {
     result["bf16_skipped"] = options.bf16 == "off" ? "--bf16 off"
                                                    : "bfloat16 products are " + path.text +

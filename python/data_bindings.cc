@@ -58,7 +58,8 @@ std::vector<double> Field(const py::dict& d, const char* key, const std::string&
 std::vector<uint8_t> Flags(const std::vector<double>& v, const std::string& name) {
   for (size_t k = 0; k < v.size(); ++k) {
     if (v[k] != 0.0 && v[k] != 1.0) {
-      throw py::value_error(name + "[" + std::to_string(k) + "] is " + py::repr(py::float_(v[k])).cast<std::string>() +
+      throw py::value_error(name + "[" + std::to_string(k) + "] is " +
+                            py::repr(py::float_(v[k])).cast<std::string>() +
                             ": expected 0 or 1 (False or True)");
     }
   }

@@ -57,7 +57,8 @@ py::object ComputeReward(const PyEnv& e, const py::handle& achieved, const py::h
                           "), got " + ShapeText(a));
   }
   // a goal of nan or inf reaches nothing: refused, as step refuses such actions
-  for (const auto& [goals, name] : {std::pair{&a, "achieved_goal"}, std::pair{&d, "desired_goal"}}) {
+  for (const auto& [goals, name] :
+       {std::pair{&a, "achieved_goal"}, std::pair{&d, "desired_goal"}}) {
     for (py::ssize_t k = 0; k < goals->size(); ++k) {
       if (!std::isfinite(goals->data()[k])) {
         throw py::value_error(std::string("compute_reward: ") + name + " holds " +
@@ -78,9 +79,7 @@ py::object ComputeReward(const PyEnv& e, const py::handle& achieved, const py::h
 
 void BindEnv(py::module_& m) {
   py::class_<PyEnv>(m, "Env", "A Fetch task with the Gymnasium GoalEnv API (see cfgail.make)")
-      .def(py::init([](const std::string& name) {
-             return PyEnv{env::MakeEnv(name)};
-           }),
+      .def(py::init([](const std::string& name) { return PyEnv{env::MakeEnv(name)}; }),
            py::arg("name"))
       .def(
           "reset", &Reset, py::arg("seed") = py::none(), py::arg("options") = py::none(),

@@ -6,6 +6,7 @@ cd "$(dirname "$0")/.."
 
 packages=(
   build-essential cmake ninja-build pkg-config
+  clang-format                        # the committed .clang-format, checked by CodeShapeTest
   libmujoco-dev libqhull-dev          # MuJoCo 2.2.2 (its CMake config needs qhull)
   libtorch-dev libopenblas0-pthread   # LibTorch; without OpenBLAS it runs on the reference BLAS
   libhdf5-dev zlib1g-dev              # Minari-layout datasets; gzipped reward samples

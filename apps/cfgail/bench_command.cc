@@ -16,8 +16,9 @@ namespace {
 void PrintEnvTable(const Json& j) {
   std::printf("%-20s %16s %18s %8s\n", "task", "env steps/s", "limit steps/s", "ratio");
   for (const auto& [task, row] : j.at("tasks").items()) {
-    std::printf("%-20s %16.0f %18.0f %8.3f\n", task.c_str(), row.at("env_steps_per_s").get<double>(),
-                row.at("limit_steps_per_s").get<double>(), row.at("ratio").get<double>());
+    std::printf("%-20s %16.0f %18.0f %8.3f\n", task.c_str(),
+                row.at("env_steps_per_s").get<double>(), row.at("limit_steps_per_s").get<double>(),
+                row.at("ratio").get<double>());
   }
 }
 
@@ -88,7 +89,8 @@ void AddBenchCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "bench",
       "Throughput beside its limits: env steps/s vs raw mj_step (env); DDPG+HER updates/s vs its\n"
-      "matrix products, and every method's training cycle (float32, and bf16=true per --bf16) split\n"
+      "matrix products, and every method's training cycle (float32, and bf16=true per --bf16) "
+      "split\n"
       "into its phases, each beside the time of its matrix products alone (update)");
   auto what = std::make_shared<std::string>("all");
   auto json = std::make_shared<bool>(false);

@@ -26,71 +26,79 @@ void PrintSummary(const data::DatasetSummary& s, bool json) {
               s.mean_return);
 }
 
+// the options of `cfgail demos`
+struct DemosArgs {
+  std::string env = "FetchPush";
+  int episodes = 10;
+  uint64_t seed = 0;
+  std::string out;
+  bool json = false, force = false;
+  viz::VideoOptions video;
+};
+
+// records the demos, renders them first when asked (a video that fails leaves no dataset behind,
+// a dataset that fails takes the video back), writes the dataset and prints its summary
+void RecordDemosCommand(DemosArgs& a) {
+  if (a.episodes <= 0) {
+    throw Error("--episodes must be a positive integer, got " + std::to_string(a.episodes));
+  }
+  a.video.force = a.force;
+  const bool render = !a.video.video.empty() || !a.video.frames.empty();
+  if (render) viz::CheckVideoOptions(a.video);
+  const auto overwrite = a.force ? data::Overwrite::kOwnDataset : data::Overwrite::kNever;
+  data::CheckDatasetTarget(a.out, overwrite);
+  auto env = env::MakeEnv(a.env);
+  // record with a progress line, one episode at a time
+  ProgressLine progress("episode", a.episodes);
+  int successes = 0;
+  const train::Demos demos =
+      train::RecordDemos(*env, a.episodes, a.seed, [&](int done, const data::Episode& e) {
+        successes += e.FinalSuccess();
+        progress.Update(done, "success " + std::to_string(successes) + "/" + std::to_string(done));
+      });
+  progress.Finish();
+  viz::VideoSummary shown;
+  if (render) {
+    env::FetchEnv fetch(env::FetchTaskByName(a.env));
+    a.video.title = a.env + "  expert demos";
+    shown = viz::RenderEpisodes(fetch, ShownEpisodes(demos.episodes), a.video);
+  }
+  try {
+    data::WriteDataset(a.out, demos.info, demos.episodes, overwrite);
+  } catch (...) {
+    if (render) viz::RemoveRendered(a.video, shown);
+    throw;
+  }
+  const data::DatasetSummary summary = data::Summarise(data::ReadDataset(a.out, a.env));
+  if (!a.json) std::printf("wrote %s\n", a.out.c_str());
+  PrintSummary(summary, a.json);
+  // no video summary with --json
+  if (render && !a.json) PrintVideoSummary(a.video, shown, demos.episodes);
+}
+
 }  // namespace
 
 void AddDemosCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand("demos", "Record scripted-expert demonstrations (Minari HDF5)");
-  auto env_name = std::make_shared<std::string>("FetchPush");
-  auto episodes = std::make_shared<int>(10);
-  auto seed = std::make_shared<uint64_t>(0);
-  auto out = std::make_shared<std::string>();
-  auto json = std::make_shared<bool>(false);
-  auto force = std::make_shared<bool>(false);
-  auto video = std::make_shared<viz::VideoOptions>();
-  cmd->add_option("--env", *env_name, "Task: FetchReach, FetchPush, FetchPickAndPlace, FetchSlide")
+  auto args = std::make_shared<DemosArgs>();
+  cmd->add_option("--env", args->env, "Task: FetchReach, FetchPush, FetchPickAndPlace, FetchSlide")
       ->capture_default_str();
-  cmd->add_option("--episodes", *episodes, "Number of episodes to record (> 0)")
+  cmd->add_option("--episodes", args->episodes, "Number of episodes to record (> 0)")
       ->capture_default_str();
-  cmd->add_option("--seed", *seed, "Seed; episode i resets with a seed split from it")
+  cmd->add_option("--seed", args->seed, "Seed; episode i resets with a seed split from it")
       ->check(SeedRange())
       ->capture_default_str();
-  cmd->add_option("--out", *out, "Dataset folder to write (<out>/data/main_data.hdf5)")->required();
-  cmd->add_flag("--json", *json, "Print one JSON object (episodes, steps, success_rate) on stdout");
-  cmd->add_flag("--force", *force,
+  cmd->add_option("--out", args->out, "Dataset folder to write (<out>/data/main_data.hdf5)")
+      ->required();
+  cmd->add_flag("--json", args->json,
+                "Print one JSON object (episodes, steps, success_rate) on stdout");
+  cmd->add_flag("--force", args->force,
                 "Replace an existing dataset that cfgail wrote at <out>/data (anything else "
                 "there is never replaced), and an existing --video or empty --frames folder");
-  cmd->add_option("--video", video->video,
+  cmd->add_option("--video", args->video.video,
                   "Also render the recorded episodes into this MP4 (as `cfgail render` does)");
-  AddVideoOptions(*cmd, *video);
-  cmd->callback([=] {
-    if (*episodes <= 0) {
-      throw Error("--episodes must be a positive integer, got " + std::to_string(*episodes));
-    }
-    video->force = *force;
-    const bool render = !video->video.empty() || !video->frames.empty();
-    if (render) viz::CheckVideoOptions(*video);
-    const auto overwrite = *force ? data::Overwrite::kOwnDataset : data::Overwrite::kNever;
-    data::CheckDatasetTarget(*out, overwrite);
-    auto env = env::MakeEnv(*env_name);
-    // record with a progress line, one episode at a time
-    ProgressLine progress("episode", *episodes);
-    int successes = 0;
-    const train::Demos demos =
-        train::RecordDemos(*env, *episodes, *seed, [&](int done, const data::Episode& e) {
-          successes += e.FinalSuccess();
-          progress.Update(done, "success " + std::to_string(successes) + "/" + std::to_string(done));
-        });
-    progress.Finish();
-    // the recorded episodes replayed and rendered first: a video that fails (GL, the encoder, a
-    // full disk) leaves no dataset behind, and a dataset that fails takes the video back
-    viz::VideoSummary shown;
-    if (render) {
-      env::FetchEnv fetch(env::FetchTaskByName(*env_name));
-      video->title = *env_name + "  expert demos";
-      shown = viz::RenderEpisodes(fetch, ShownEpisodes(demos.episodes), *video);
-    }
-    try {
-      data::WriteDataset(*out, demos.info, demos.episodes, overwrite);
-    } catch (...) {
-      if (render) viz::RemoveRendered(*video, shown);
-      throw;
-    }
-    const data::DatasetSummary summary = data::Summarise(data::ReadDataset(*out, *env_name));
-    if (!*json) std::printf("wrote %s\n", out->c_str());
-    PrintSummary(summary, *json);
-    // no video summary with --json
-    if (render && !*json) PrintVideoSummary(*video, shown, demos.episodes);
-  });
+  AddVideoOptions(*cmd, args->video);
+  cmd->callback([args] { RecordDemosCommand(*args); });
 }
 
 void AddInspectCommand(CLI::App& app) {

@@ -71,12 +71,15 @@ int main(int argc, char** argv) {
     // LibTorch out of memory: its first line, without the backtrace that follows
     const std::string what = e.what();
     if (what.find("can't allocate memory") != std::string::npos) {
-      std::fprintf(stderr, "cfgail: error: out of memory: %s (a size in the config too large for "
-                   "this machine?)\n", what.substr(0, what.find('\n')).c_str());
+      std::fprintf(stderr,
+                   "cfgail: error: out of memory: %s (a size in the config too large for "
+                   "this machine?)\n",
+                   what.substr(0, what.find('\n')).c_str());
       return 1;
     }
     // oneDNN refusing bfloat16 products (e.g. under DNNL_MAX_CPU_ISA=AVX2) says only this
-    if (std::string(e.what()).find("could not create a primitive descriptor") != std::string::npos) {
+    if (std::string(e.what()).find("could not create a primitive descriptor") !=
+        std::string::npos) {
       std::fprintf(stderr,
                    "cfgail: error: LibTorch's oneDNN could not compute a product here (bf16 "
                    "products: %s; DNNL_MAX_CPU_ISA=%s): with bf16=true, train in float32, or set "

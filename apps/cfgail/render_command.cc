@@ -62,9 +62,11 @@ void RequireOutsideCheckpoint(const std::filesystem::path& run_dir,
   for (const std::filesystem::path& out : outputs) {
     if (out.empty()) continue;
     const std::filesystem::path full = std::filesystem::weakly_canonical(out);
-    const auto [end, _] = std::mismatch(checkpoint.begin(), checkpoint.end(), full.begin(), full.end());
+    const auto [end, _] =
+        std::mismatch(checkpoint.begin(), checkpoint.end(), full.begin(), full.end());
     if (end == checkpoint.end()) {
-      throw Error(out.string() + ": inside the run's checkpoint/, which each checkpoint "
+      throw Error(out.string() +
+                  ": inside the run's checkpoint/, which each checkpoint "
                   "replaces: expected a path outside it");
     }
   }

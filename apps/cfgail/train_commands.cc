@@ -73,14 +73,16 @@ std::unique_ptr<train::Trainer> ResumeRun(const TrainArgs& args, const CLI::App&
                            "--num-demos", "--config", "--preset", "--set", "--list-keys"}) {
     if (cmd.count(flag) > 0) {
       throw Error(std::string("--resume continues ") + args.resume + " as its config.json says; " +
-                  flag + " would change the run (only --epochs, --stop-after, --quiet and "
+                  flag +
+                  " would change the run (only --epochs, --stop-after, --quiet and "
                   "--mpi-timeout apply)");
     }
   }
   if (cmd.count("--epochs") > 0 && args.epochs <= 0) {
     throw Error("--epochs must be a positive integer, got " + std::to_string(args.epochs));
   }
-  auto trainer = train::Trainer::Resume(args.resume, cmd.count("--epochs") ? args.epochs : 0, world);
+  auto trainer =
+      train::Trainer::Resume(args.resume, cmd.count("--epochs") ? args.epochs : 0, world);
   const std::string warning = trainer->RecordResume(command_line);
   if (!warning.empty()) std::fprintf(stderr, "cfgail train: warning: %s\n", warning.c_str());
   if (RankOf(world) == 0) {
@@ -90,88 +92,111 @@ std::unique_ptr<train::Trainer> ResumeRun(const TrainArgs& args, const CLI::App&
   return trainer;
 }
 
-}  // namespace
-
-void AddTrainCommand(CLI::App& app, const std::string& command_line) {
+// `cfgail train`'s options, into `args`
+CLI::App* AddTrainOptions(CLI::App& app, TrainArgs& args) {
   auto* cmd = app.add_subcommand(
       "train",
       "Train a policy (her | goalgail | cf-goalgail) into a run directory, or --resume one.\n"
       "With no arguments: cf-goalgail on FetchPush from 10 recorded expert demos, 50 epochs.\n"
-      "Under `mpirun -np N` one run trains on N ranks (data parallel, as baselines HER): each rank\n"
-      "rolls out its own episodes_per_cycle episodes and updates on its own batches, gradients and\n"
-      "normaliser statistics averaged over the ranks; rank 0 writes the run directory.");
-  auto args = std::make_shared<TrainArgs>();
-  cmd->add_option("--env", args->env, "Task: FetchReach, FetchPush, FetchPickAndPlace, FetchSlide")
+      "Under `mpirun -np N` one run trains on N ranks (data parallel, as baselines HER): each\n"
+      "rank rolls out its own episodes_per_cycle episodes and updates on its own batches,\n"
+      "gradients and normaliser statistics averaged over the ranks; rank 0 writes the run\n"
+      "directory.");
+  cmd->add_option("--env", args.env, "Task: FetchReach, FetchPush, FetchPickAndPlace, FetchSlide")
       ->capture_default_str();
-  cmd->add_option("--method", args->method,
+  cmd->add_option("--method", args.method,
                   "her (DDPG+HER, env reward), goalgail (D reward, Ding et al. 2019), "
                   "cf-goalgail (the paper: SCM counterfactuals, policy on the motivator)")
       ->capture_default_str();
-  cmd->add_option("--epochs", args->epochs,
+  cmd->add_option("--epochs", args.epochs,
                   "Epochs of 50 cycles (default 50); with --resume, extends a run to this many");
-  cmd->add_option("--seed", args->seed, "The one seed of every RNG (env, exploration, torch)")
+  cmd->add_option("--seed", args.seed, "The one seed of every RNG (env, exploration, torch)")
       ->check(SeedRange());
-  cmd->add_option("--threads", args->threads, "LibTorch threads (default 1)");
-  cmd->add_option("--run", args->run, "Run directory (default runs/<env>-<method>-s<seed>)");
-  cmd->add_option("--demos", args->demos,
+  cmd->add_option("--threads", args.threads, "LibTorch threads (default 1)");
+  cmd->add_option("--run", args.run, "Run directory (default runs/<env>-<method>-s<seed>)");
+  cmd->add_option("--demos", args.demos,
                   "Minari dataset of demonstrations (default: record --num-demos with the expert)");
-  cmd->add_option("--num-demos", args->num_demos, "Demonstrations to record (default 10)");
-  cmd->add_option("--config", args->config_file, "JSON file of config keys (see a run's config.json)");
-  cmd->add_option("--set", args->overrides,
-                  "Override a config key, repeatable: --set scm.cf_sigma=0.1 --set ddpg.gamma=0.95;\n"
-                  "--set bf16=true runs every network's hidden-layer products in bfloat16 (sets\n"
-                  "ddpg., discriminator. and scm.bf16_matmul; float32 weights, Adam, output layers)");
-  cmd->add_option("--preset", args->preset,
-                  "Apply a named set of config keys (after --config and the flags, before --set, which\n"
-                  "still overrides each; --set preset=NAME is the same at its place among the --set);\n"
-                  "config.json records the keys and the name. Presets, with the source of each value:\n" +
-                      train::PresetHelp());
-  cmd->add_option("--resume", args->resume, "Continue the run in this directory from its checkpoint");
-  cmd->add_option("--stop-after", args->stop_after, "Stop after this many epochs of this call");
-  cmd->add_flag("--quiet", args->quiet, "No progress line");
-  cmd->add_option("--mpi-timeout", args->mpi_timeout_s,
+  cmd->add_option("--num-demos", args.num_demos, "Demonstrations to record (default 10)");
+  cmd->add_option("--config", args.config_file,
+                  "JSON file of config keys (see a run's config.json)");
+  cmd->add_option(
+      "--set", args.overrides,
+      "Override a config key, repeatable: --set scm.cf_sigma=0.1 --set ddpg.gamma=0.95;\n"
+      "--set bf16=true runs every network's hidden-layer products in bfloat16 (sets\n"
+      "ddpg., discriminator. and scm.bf16_matmul; float32 weights, Adam, output layers)");
+  cmd->add_option(
+      "--preset", args.preset,
+      "Apply a named set of config keys (after --config and the flags, before --set, which\n"
+      "still overrides each; --set preset=NAME is the same at its place among the --set);\n"
+      "config.json records the keys and the name. Presets, with the source of each value:\n" +
+          train::PresetHelp());
+  cmd->add_option("--resume", args.resume,
+                  "Continue the run in this directory from its checkpoint");
+  cmd->add_option("--stop-after", args.stop_after, "Stop after this many epochs of this call");
+  cmd->add_flag("--quiet", args.quiet, "No progress line");
+  cmd->add_option("--mpi-timeout", args.mpi_timeout_s,
                   "Under mpirun: seconds a rank may wait in one collective before every rank ends\n"
                   "with a message (a rank stopped, hung or died); the run then resumes from its\n"
                   "last checkpoint. 0: wait for ever")
       ->check(CLI::Range(0.0, 1e7))
       ->capture_default_str();
-  cmd->add_flag("--list-keys", args->list_keys,
-                "Print every config key as KEY=VALUE (its value in the config the other flags give;\n"
-                "each is a --set argument), with its help and the values it takes, then exit");
-  cmd->callback([args, cmd, command_line] {
-    if (args->list_keys && args->resume.empty()) return PrintKeys(ResolveConfig(*args, *cmd));
-    // under mpirun: one run over all ranks, rank 0 writing the run directory and the output
-    const std::unique_ptr<train::MpiWorld> mpi = train::MpiWorld::JoinIfLaunched(args->mpi_timeout_s);
-    Collective* world = mpi ? mpi->ForTraining() : nullptr;
-    const bool rank0 = RankOf(world) == 0;
-    std::unique_ptr<train::Trainer> trainer;
-    std::filesystem::path run_dir;
-    if (!args->resume.empty()) {
-      run_dir = args->resume;
-      if (mpi) mpi->SetResumeHint("cfgail train --resume " + run_dir.string());
-      trainer = ResumeRun(*args, *cmd, command_line, world);
-    } else {
-      const train::TrainConfig config = ResolveConfig(*args, *cmd);
-      run_dir = args->run.empty() ? std::filesystem::path("runs") /
-                                        (config.env + "-" + train::MethodName(config.method) + "-s" +
-                                         std::to_string(config.seed))
-                                  : std::filesystem::path(args->run);
-      if (mpi) mpi->SetResumeHint("cfgail train --resume " + run_dir.string());
-      trainer = train::Trainer::Create(config, run_dir, command_line, world);
-      // the hyperparameters as a table at start
-      if (rank0) {
-        std::fprintf(stderr, "run %s\n%s\n", run_dir.c_str(),
-                     trainer->Config().ToJson().dump(2).c_str());
-      }
-    }
-    trainer->Train(args->stop_after, args->quiet);
-    if (!rank0) return;
-    // figures are drawn by experiments/ (plot_curves.py, figures.py), not by the trainer
-    std::printf("run directory: %s\nprogress:      %s\nepochs done:   %d/%d\n"
-                "test success:  %.2f (last epoch)\n",
-                run_dir.c_str(), (run_dir / "progress.csv").c_str(), trainer->EpochsDone(),
-                trainer->Config().epochs, trainer->LastTestSuccess());
-  });
+  cmd->add_flag(
+      "--list-keys", args.list_keys,
+      "Print every config key as KEY=VALUE (its value in the config the other flags give;\n"
+      "each is a --set argument), with its help and the values it takes, then exit");
+  return cmd;
+}
+
+// the Trainer of a new run, its directory from --run or the config
+std::unique_ptr<train::Trainer> StartRun(const TrainArgs& args, const CLI::App& cmd,
+                                         const std::string& command_line, Collective* world,
+                                         train::MpiWorld* mpi, std::filesystem::path& run_dir) {
+  const train::TrainConfig config = ResolveConfig(args, cmd);
+  run_dir = args.run.empty() ? std::filesystem::path("runs") /
+                                   (config.env + "-" + train::MethodName(config.method) + "-s" +
+                                    std::to_string(config.seed))
+                             : std::filesystem::path(args.run);
+  if (mpi) mpi->SetResumeHint("cfgail train --resume " + run_dir.string());
+  auto trainer = train::Trainer::Create(config, run_dir, command_line, world);
+  // the hyperparameters as a table at start
+  if (RankOf(world) == 0) {
+    std::fprintf(stderr, "run %s\n%s\n", run_dir.c_str(),
+                 trainer->Config().ToJson().dump(2).c_str());
+  }
+  return trainer;
+}
+
+// `cfgail train`: a new run or a resumed one, trained, then its summary on rank 0
+void RunTrain(const TrainArgs& args, const CLI::App& cmd, const std::string& command_line) {
+  if (args.list_keys && args.resume.empty()) return PrintKeys(ResolveConfig(args, cmd));
+  // under mpirun: one run over all ranks, rank 0 writing the run directory and the output
+  const std::unique_ptr<train::MpiWorld> mpi = train::MpiWorld::JoinIfLaunched(args.mpi_timeout_s);
+  Collective* world = mpi ? mpi->ForTraining() : nullptr;
+  std::unique_ptr<train::Trainer> trainer;
+  std::filesystem::path run_dir;
+  if (!args.resume.empty()) {
+    run_dir = args.resume;
+    if (mpi) mpi->SetResumeHint("cfgail train --resume " + run_dir.string());
+    trainer = ResumeRun(args, cmd, command_line, world);
+  } else {
+    trainer = StartRun(args, cmd, command_line, world, mpi.get(), run_dir);
+  }
+  trainer->Train(args.stop_after, args.quiet);
+  if (RankOf(world) != 0) return;
+  // figures are drawn by experiments/ (plot_curves.py, figures.py), not by the trainer
+  std::printf(
+      "run directory: %s\nprogress:      %s\nepochs done:   %d/%d\n"
+      "test success:  %.2f (last epoch)\n",
+      run_dir.c_str(), (run_dir / "progress.csv").c_str(), trainer->EpochsDone(),
+      trainer->Config().epochs, trainer->LastTestSuccess());
+}
+
+}  // namespace
+
+void AddTrainCommand(CLI::App& app, const std::string& command_line) {
+  auto args = std::make_shared<TrainArgs>();
+  CLI::App* cmd = AddTrainOptions(app, *args);
+  cmd->callback([args, cmd, command_line] { RunTrain(*args, *cmd, command_line); });
 }
 
 void AddEvalCommand(CLI::App& app) {
@@ -202,10 +227,10 @@ void AddEvalCommand(CLI::App& app) {
                   result["success_rate"].get<double>(), *episodes);
       if (result.contains("rewards")) {
         std::printf("D along every step: %s\n", result["rewards"].get<std::string>().c_str());
-        std::printf("D on the demos: %.3f with their own goals, %.3f with the episodes' goals (%s)\n",
-                    result["d_demo_own_goal"].get<double>(),
-                    result["d_demo_other_goals"].get<double>(),
-                    result["goal_probe"].get<std::string>().c_str());
+        std::printf(
+            "D on the demos: %.3f with their own goals, %.3f with the episodes' goals (%s)\n",
+            result["d_demo_own_goal"].get<double>(), result["d_demo_other_goals"].get<double>(),
+            result["goal_probe"].get<std::string>().c_str());
       } else if (*rewards) {
         std::printf("no D along the steps: %s has no discriminator\n",
                     result["method"].get<std::string>().c_str());
@@ -222,7 +247,8 @@ void AddRefitCommand(CLI::App& app) {
   auto dir = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   auto options = std::make_shared<train::RefitOptions>();
-  cmd->add_option("dir", *dir, "Run directory (goalgail or cf-goalgail), left unchanged")->required();
+  cmd->add_option("dir", *dir, "Run directory (goalgail or cf-goalgail), left unchanged")
+      ->required();
   cmd->add_option("--out", *out, "Folder for refit.json and eval_goal_probe.csv")->required();
   cmd->add_option("--cycles", options->cycles,
                   "Cycles of D updates (discriminator.updates_per_cycle each, > 0)")
@@ -236,19 +262,20 @@ void AddRefitCommand(CLI::App& app) {
   cmd->add_option("--episode-seed", options->episode_seed,
                   "Their seed (eval's default: the same goals as eval_goal_probe.csv)")
       ->capture_default_str();
-  cmd->add_option("--seed", options->seed, "Seed of D's initialisation, sampling and counterfactuals")
+  cmd->add_option("--seed", options->seed,
+                  "Seed of D's initialisation, sampling and counterfactuals")
       ->check(SeedRange())
       ->capture_default_str();
   cmd->callback([=] {
     const Json r = train::RefitRun(*dir, *out, *options);
-    std::printf("%s (%s on %s, epoch %d): D refitted for %d cycles, relabel_p %g, "
-                "mismatch_p %g\n"
-                "D on the demos: %.3f with their own goals, %.3f with the episodes' goals (%s)\n",
-                dir->c_str(), r["method"].get<std::string>().c_str(),
-                r["env"].get<std::string>().c_str(), r["epoch"].get<int>(), options->cycles,
-                r["discriminator"]["relabel_p"].get<double>(),
-                r["discriminator"]["mismatch_p"].get<double>(), r["d_demo_own_goal"].get<double>(),
-                r["d_demo_other_goals"].get<double>(), r["goal_probe"].get<std::string>().c_str());
+    std::printf(
+        "%s (%s on %s, epoch %d): D refitted for %d cycles, relabel_p %g, "
+        "mismatch_p %g\n"
+        "D on the demos: %.3f with their own goals, %.3f with the episodes' goals (%s)\n",
+        dir->c_str(), r["method"].get<std::string>().c_str(), r["env"].get<std::string>().c_str(),
+        r["epoch"].get<int>(), options->cycles, r["discriminator"]["relabel_p"].get<double>(),
+        r["discriminator"]["mismatch_p"].get<double>(), r["d_demo_own_goal"].get<double>(),
+        r["d_demo_other_goals"].get<double>(), r["goal_probe"].get<std::string>().c_str());
   });
 }
 

@@ -47,7 +47,8 @@ TEST(CliTest, HelpListsEverySubcommand) {
 
 TEST(CliTest, DemosThenInspect) {
   const fs::path out = Fresh("demos");
-  const Result r = RunCli("demos --env FetchReach --episodes 3 --seed 4 --out " + out.string() + " --json");
+  const Result r =
+      RunCli("demos --env FetchReach --episodes 3 --seed 4 --out " + out.string() + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string json_line = r.output.substr(r.output.rfind('{'));
   const Json summary = Json::parse(json_line);
@@ -74,8 +75,9 @@ TEST(CliTest, BadInputIsAClearError) {
   EXPECT_FALSE(fs::exists(jump));
   // a start that fails after making the run directory removes what it made
   const fs::path no_demos = Fresh("no_demos");
-  ExpectFailure("train --env FetchReach --demos /nonexistent/cfgail_demos --run " +
-                    no_demos.string(), "/nonexistent/cfgail_demos");
+  ExpectFailure(
+      "train --env FetchReach --demos /nonexistent/cfgail_demos --run " + no_demos.string(),
+      "/nonexistent/cfgail_demos");
   EXPECT_FALSE(fs::exists(no_demos));
   // a folder of the user's is never trained into, so never cleaned up
   fs::create_directories(no_demos);
@@ -117,7 +119,8 @@ TEST(CliTest, ListKeysNamesEveryConfigKeyWithItsValue) {
     EXPECT_NE(output.find("\n" + key + "="), std::string::npos) << key;
   }
   EXPECT_NE(output.find("\nddpg.gamma=0.9\n    discount factor; a number in (0, 1)\n"),
-            std::string::npos) << r.output;
+            std::string::npos)
+      << r.output;
   EXPECT_NE(output.find("\nsuccess_reward=1.0\n"), std::string::npos);  // the preset's
   EXPECT_NE(output.find("\ncycle_order=\"policy-then-d\"\n"), std::string::npos);
   EXPECT_EQ(output.find("\nrun "), std::string::npos);  // nothing started
@@ -160,11 +163,14 @@ TEST(CliTest, Bf16WhereItIsEmulatedIsRefusedUnlessAllowed) {
   ExpectFailure("train --run " + refused.string() + small,
                 "bf16=true: bfloat16 products here are emulated (CFGAIL_NO_NATIVE_BF16=1");
   EXPECT_FALSE(fs::exists(refused));
-  const Result r = RunCli("train --run " + allowed.string() + small + " --set allow_emulated_bf16=true");
+  const Result r =
+      RunCli("train --run " + allowed.string() + small + " --set allow_emulated_bf16=true");
   unsetenv("CFGAIL_NO_NATIVE_BF16");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   // run.json says how its bfloat16 products ran
-  EXPECT_EQ(ReadJsonFile(allowed / "run.json")["bf16_products"].get<std::string>().rfind("emulated", 0), 0u);
+  EXPECT_EQ(
+      ReadJsonFile(allowed / "run.json")["bf16_products"].get<std::string>().rfind("emulated", 0),
+      0u);
 }
 
 // `cfgail <args>` in a child process (no shell); its exit code and its peak RSS in bytes
@@ -195,9 +201,9 @@ TEST(CliTest, TheMemoryEstimateIsWithinTwiceARunsPeak) {
   for (const std::vector<std::string> raised :
        {std::vector<std::string>{"batch_size=65536"},
         {"discriminator.batch_size=32768", "ddpg.hidden=[1024,1024,1024]"}}) {
-    std::vector<std::string> args = {"train", "--env", "FetchReach", "--method", "cf-goalgail",
-                                     "--epochs", "1", "--quiet", "--run",
-                                     Fresh("memory").string()};
+    std::vector<std::string> args = {
+        "train",    "--env", "FetchReach", "--method", "cf-goalgail",
+        "--epochs", "1",     "--quiet",    "--run",    Fresh("memory").string()};
     for (const std::string& key : std::vector<std::string>{
              "cycles=1", "updates_per_cycle=2", "test_episodes=1", "num_demos=2",
              "discriminator.updates_per_cycle=2", "scm.pretrain_iterations=2"}) {
@@ -226,7 +232,7 @@ TEST(CliTest, TrainResumeEval) {
       "--set cycles=2 --set updates_per_cycle=2 --set batch_size=16 --set test_episodes=2 "
       "--set num_demos=2 --set scm.pretrain_iterations=2 --set reward_samples=8 --quiet";
   Result r = RunCli("train --env FetchReach --method cf-goalgail --epochs 2 --stop-after 1 --run " +
-                 run.string() + " " + small);
+                    run.string() + " " + small);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("epochs done:   1/2"), std::string::npos) << r.output;
   ExpectFailure("train --env FetchReach --run " + run.string(), "already holds a run");
@@ -258,10 +264,12 @@ TEST(CliTest, TrainResumeEval) {
   r = RunCli("eval " + run.string() + " --episodes 2 --rewards");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("D along every step: " + (run / "eval_rewards.csv").string()),
-            std::string::npos) << r.output;
+            std::string::npos)
+      << r.output;
   EXPECT_TRUE(fs::exists(run / "eval_rewards.csv"));
   EXPECT_NE(r.output.find("with the episodes' goals (" + (run / "eval_goal_probe.csv").string()),
-            std::string::npos) << r.output;
+            std::string::npos)
+      << r.output;
   EXPECT_TRUE(fs::exists(run / "eval_goal_probe.csv"));
   // refit-d: a fresh D on the run's buffers, its probe in --out; bad keys and no --out are errors
   const fs::path refit = Fresh("refit");
@@ -277,8 +285,10 @@ TEST(CliTest, TrainResumeEval) {
   // run.json holds each call's whole command line
   std::ifstream run_json(run / "run.json");
   const Json calls = Json::parse(run_json);
-  EXPECT_EQ(calls["command"], "cfgail train --env FetchReach --method cf-goalgail --epochs 2 "
-                              "--stop-after 1 --run " + run.string() + " " + small);
+  EXPECT_EQ(calls["command"],
+            "cfgail train --env FetchReach --method cf-goalgail --epochs 2 "
+            "--stop-after 1 --run " +
+                run.string() + " " + small);
   ASSERT_EQ(calls["resumes"].size(), 3u);
   EXPECT_EQ(calls["resumes"][2]["command"],
             "cfgail train --resume " + run.string() + " --epochs 3 --quiet");

@@ -42,10 +42,12 @@ TEST(UpdateBenchTest, RatesSplitsAndCyclePhases) {
   // every method's cycle has its phases, each with a time, and the matmul phases a limit
   const std::map<std::string, std::vector<const char*>> expected = {
       {"her", {"rollouts", "ddpg/actor", "ddpg/critic", "policy/sampling"}},
-      {"goalgail", {"rollouts", "ddpg/actor", "policy/reward", "d/loss", "d/grad_penalty",
-                    "d/backward", "d/adam", "d/sampling"}},
-      {"cf-goalgail", {"rollouts", "ddpg/actor", "policy/actor_inputs", "policy/reward",
-                       "d/backward", "scm/update", "cf/motivators", "cf/actions"}}};
+      {"goalgail",
+       {"rollouts", "ddpg/actor", "policy/reward", "d/loss", "d/grad_penalty", "d/backward",
+        "d/adam", "d/sampling"}},
+      {"cf-goalgail",
+       {"rollouts", "ddpg/actor", "policy/actor_inputs", "policy/reward", "d/backward",
+        "scm/update", "cf/motivators", "cf/actions"}}};
   for (const auto& [method, phases] : expected) {
     EXPECT_EQ(result.at("cycles").contains(method + " bf16"), bf16) << method;
     for (const std::string variant : {method, method + " bf16"}) {
@@ -89,8 +91,7 @@ TEST(CycleProductsTest, FlopsOfTheDefaultCycles) {
   her.method = train::Method::kHer;
   auto phases = CycleProducts(her, dims, 50);
   // 40 updates of 0.7059 GFLOP, split between the actor and the critic step
-  EXPECT_NEAR(Gflop(phases.at("ddpg/actor")) + Gflop(phases.at("ddpg/critic")), 40 * 0.70595,
-              1e-3);
+  EXPECT_NEAR(Gflop(phases.at("ddpg/actor")) + Gflop(phases.at("ddpg/critic")), 40 * 0.70595, 1e-3);
   EXPECT_FALSE(phases.count("d/loss"));
   // the rollouts' actor forwards: one per env step, so twice as many at twice the horizon
   EXPECT_NEAR(Gflop(CycleProducts(her, dims, 100).at("rollouts")), 2 * Gflop(phases.at("rollouts")),

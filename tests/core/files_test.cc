@@ -190,9 +190,9 @@ TEST(FilesTest, RemoveStaleStagingRemovesOnlyStagingOfDeadProcesses) {
   // a user's names of the staging pattern without cfgail's tag are never staging
   const std::string untagged = ".x.tmp" + std::to_string(dead) + "_3";
   // (x first: its own staged write removes x's dead staging, as every staged write does)
-  const std::vector<std::string> entries = {"x", staging("x", dead, 0), staging("x", getpid(), 1),
-                                            ".x.tmpfoo", untagged, untagged + ".0badc0de",
-                                            staging("y", dead, 0)};
+  const std::vector<std::string> entries = {
+      "x",      staging("x", dead, 0),  staging("x", getpid(), 1), ".x.tmpfoo",
+      untagged, untagged + ".0badc0de", staging("y", dead, 0)};
   for (const std::string& name : entries) {
     WriteFileAtomic(dir / name, "entry");
   }

@@ -14,7 +14,8 @@ namespace {
 TEST(GzipTest, RoundTripsAndConcatenatedMembers) {
   std::string big;
   for (int i = 0; i < 200000; ++i) big += std::to_string(i * 7919 % 10007) + ",";
-  for (const std::string& text : {std::string(), std::string("epoch,source,d\n1,expert,0.5\n"), big}) {
+  for (const std::string& text :
+       {std::string(), std::string("epoch,source,d\n1,expert,0.5\n"), big}) {
     EXPECT_EQ(Gunzip(Gzip(text), "test"), text);
   }
   EXPECT_EQ(Gunzip(Gzip("first\n") + Gzip("second\n"), "test"), "first\nsecond\n");

@@ -40,14 +40,10 @@ TEST(PhaseTimesTest, NestedPhasesAreExclusive) {
 
 TEST(PhaseTimesTest, NothingRecordedWithoutASink) {
   PhaseTimes times;
-  {
-    ScopedPhase phase("before");
-  }
+  { ScopedPhase phase("before"); }
   PhaseTimes* previous = InstallPhaseTimes(&times);
   InstallPhaseTimes(previous);
-  {
-    ScopedPhase phase("after");
-  }
+  { ScopedPhase phase("after"); }
   EXPECT_TRUE(times.Totals().empty());
   EXPECT_EQ(InstallPhaseTimes(nullptr), nullptr);
 }

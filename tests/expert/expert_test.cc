@@ -1,5 +1,3 @@
-#include "cfgail/expert/policy.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +8,7 @@
 
 #include "cfgail/core/error.h"
 #include "cfgail/env/fetch_env.h"
+#include "cfgail/expert/policy.h"
 
 namespace cfgail::expert {
 namespace {

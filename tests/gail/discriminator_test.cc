@@ -124,8 +124,7 @@ TEST_F(DiscriminatorTest, MismatchedGoalsTeachDTheGoal) {
     }
     // mean D on held-out expert rows with their own goals and with mismatched ones
     const auto held_out = rows(1000, 1.0f);
-    const torch::Tensor mismatched =
-        MismatchedGoalRows(held_out[0], held_out[1], held_out[2], 1.0);
+    const torch::Tensor mismatched = MismatchedGoalRows(held_out[0], held_out[1], held_out[2], 1.0);
     return std::pair<double, double>{d.Prob(d_in(held_out)).mean().item<double>(),
                                      d.Prob(mismatched).mean().item<double>()};
   };
@@ -185,7 +184,8 @@ TEST_F(DiscriminatorTest, ActivationIsTheConfiguredOne) {
     Discriminator d(kDim, config);
     torch::NoGradGuard no_grad;
     const std::vector<torch::Tensor> p = d.Parameters();
-    const double bound = p.back().abs().sum().item<double>() + p[p.size() - 2].abs().sum().item<double>();
+    const double bound =
+        p.back().abs().sum().item<double>() + p[p.size() - 2].abs().sum().item<double>();
     const double largest = d.Logits(x).abs().max().item<double>();
     if (activation == nn::Activation::kTanh) {
       EXPECT_LE(largest, bound + 1e-4);

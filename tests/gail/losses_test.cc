@@ -82,8 +82,8 @@ TEST(MismatchedGoalRowsTest, TakeTheShareOfRowsEachWithThePreviousRowsGoal) {
   const torch::Tensor rows = MismatchedGoalRows(s, g, a, 0.5);
   ASSERT_EQ(rows.sizes(), (std::vector<int64_t>{2, 4}));
   // row 0 has row 3's goal, row 1 row 0's; s and a stay
-  EXPECT_TRUE(torch::equal(rows, torch::tensor({{0.0f, 13.0f, 23.0f, 0.0f},
-                                                 {1.0f, 10.0f, 20.0f, -1.0f}})));
+  EXPECT_TRUE(
+      torch::equal(rows, torch::tensor({{0.0f, 13.0f, 23.0f, 0.0f}, {1.0f, 10.0f, 20.0f, -1.0f}})));
   EXPECT_EQ(MismatchedGoalRows(s, g, a, 1.0).size(0), 4);
   EXPECT_EQ(MismatchedGoalRows(s, g, a, 0.0).size(0), 0);
   EXPECT_EQ(MismatchedGoalRows(s, g, a, 0.3).size(0), 1);  // round(1.2)

@@ -1,8 +1,7 @@
 #include "cfgail/nn/mlp.h"
 
-#include <gtest/gtest.h>
-
 #include <ATen/autocast_mode.h>
+#include <gtest/gtest.h>
 
 #include "cfgail/core/error.h"
 
@@ -46,7 +45,7 @@ TEST_F(MlpTest, Bf16ForwardIsCloseToFloat32AndFollowsWeightChanges) {
     EXPECT_EQ(mixed.scalar_type(), torch::kFloat);
     EXPECT_LT((mixed - exact).abs().max().item<float>(), 2e-2f);
     EXPECT_GT((mixed - exact).abs().max().item<float>(), 0.0f);  // it did run in bfloat16
-    EXPECT_FALSE(at::autocast::is_cpu_enabled());               // autocast is off again
+    EXPECT_FALSE(at::autocast::is_cpu_enabled());                // autocast is off again
     // gradients reach every parameter; after a weight change no stale bfloat16 copy is used
     net->zero_grad();
     ForwardBf16(net, x).sum().backward();
@@ -67,7 +66,8 @@ TEST_F(MlpTest, ForwardForInputGradientMatchesTheForwardToSecondOrder) {
   auto penalty_grads = [&](bool masked) {
     for (auto& p : net->parameters()) p.mutable_grad() = torch::Tensor();
     const torch::Tensor x_hat = x.clone().requires_grad_(true);
-    const torch::Tensor out = masked ? ForwardForInputGradient(net, x_hat, false) : net->forward(x_hat);
+    const torch::Tensor out =
+        masked ? ForwardForInputGradient(net, x_hat, false) : net->forward(x_hat);
     const torch::Tensor grad =
         torch::autograd::grad({out.sum()}, {x_hat}, {}, /*retain_graph=*/true,
                               /*create_graph=*/true)[0];

@@ -70,7 +70,8 @@ TEST(CounterfactualsTest, ActionsAreTheActorsForTheAbductedMotivator) {
   config.cf_sigma = 0.3;
   CausalModel model(kS, kG, kA, config);
   const int n = 6;
-  const torch::Tensor s = torch::randn({n, kS}), g = torch::randn({n, kG}), a = torch::randn({n, kA});
+  const torch::Tensor s = torch::randn({n, kS}), g = torch::randn({n, kG}),
+                      a = torch::randn({n, kA});
   std::vector<float> g_raw(g.data_ptr<float>(), g.data_ptr<float>() + g.numel());
   nn::Normaliser norm(kG);
   // an actor that records what it was given and answers with a fixed function of it
@@ -89,8 +90,8 @@ TEST(CounterfactualsTest, ActionsAreTheActorsForTheAbductedMotivator) {
   EXPECT_TRUE(torch::allclose(cf.m_prime, m_prime));
   EXPECT_TRUE(seen_m.equal(cf.m_prime));
   EXPECT_TRUE(torch::allclose(
-      cf.a_prime, torch::tanh(s.slice(1, 0, kA) + cf.goals.normalised.sum(1, true) +
-                              m_prime.sum(1, true))));
+      cf.a_prime,
+      torch::tanh(s.slice(1, 0, kA) + cf.goals.normalised.sum(1, true) + m_prime.sum(1, true))));
   // the intervention moved every goal
   EXPECT_FALSE(torch::allclose(cf.goals.normalised, g, 0.0, 1e-3));
 }

@@ -54,13 +54,19 @@ TEST(TrainConfigTest, JsonRoundTrip) {
 
 TEST(TrainConfigTest, BadValuesNameTheKey) {
   ExpectErrorMentions([] { ParseMethod("ppo"); }, "ppo");
-  ExpectErrorMentions([] { TrainConfig::FromJson({{"env", "FetchJump"}}).Validate(); },
-                      "FetchJump");
+  ExpectErrorMentions(
+      [] {
+        TrainConfig::FromJson({{"env", "FetchJump"}}).Validate();
+      },
+      "FetchJump");
   ExpectErrorMentions([] { TrainConfig::FromJson({{"epochz", 3}}); }, "epochz");
   ExpectErrorMentions([] { TrainConfig::FromJson({{"epochs", -1}}).Validate(); }, "epochs");
   ExpectErrorMentions([] { TrainConfig::FromJson({{"epochs", "many"}}); }, "epochs");
-  ExpectErrorMentions([] { TrainConfig::FromJson({{"scm", {{"cf_source", "both"}}}}); },
-                      "'scm.cf_source' must be one of policy, expert, got \"both\"");
+  ExpectErrorMentions(
+      [] {
+        TrainConfig::FromJson({{"scm", {{"cf_source", "both"}}}});
+      },
+      "'scm.cf_source' must be one of policy, expert, got \"both\"");
   ExpectErrorMentions([] { TrainConfig::FromJson({{"future_p", 1.5}}).Validate(); }, "future_p");
   ExpectErrorMentions([] { TrainConfig::FromJson({{"reward", "exp-d"}}).Validate(); }, "exp-d");
   ExpectErrorMentions([] { TrainConfig::FromJson({{"normaliser", {{"eps2", 1}}}}); }, "eps2");
@@ -68,8 +74,11 @@ TEST(TrainConfigTest, BadValuesNameTheKey) {
 
 // 100,000 bounds the demos to record; a dataset's count is what it holds, and its run reopens
 TEST(TrainConfigTest, ADatasetsDemoCountIsNotBoundedAsARecording) {
-  ExpectErrorMentions([] { TrainConfig::FromJson({{"num_demos", 100001}}).Validate(); },
-                      "'num_demos' must be an integer in [1, 100000]");
+  ExpectErrorMentions(
+      [] {
+        TrainConfig::FromJson({{"num_demos", 100001}}).Validate();
+      },
+      "'num_demos' must be an integer in [1, 100000]");
   const TrainConfig from_dataset =
       TrainConfig::FromJson({{"demos", "big_dataset"}, {"num_demos", 100001}});
   EXPECT_NO_THROW(from_dataset.Validate());
@@ -104,27 +113,56 @@ TEST(TrainConfigTest, Bf16SetsEveryNetworksProducts) {
 
 // numbers are read strictly: no truncation, wrap-around or overflow, and enums by name only
 TEST(TrainConfigTest, NumbersAndNamesAreReadStrictly) {
-  ExpectErrorMentions([] { TrainConfig::FromJson({{"epochs", 1.9}}); },
-                      "'epochs' must be an integer in [-2147483648, 2147483647], got 1.9");
-  ExpectErrorMentions([] { TrainConfig::FromJson({{"epochs", 1e20}}); }, "'epochs' must be an integer");
-  ExpectErrorMentions([] { TrainConfig::FromJson({{"seed", -1}}); }, "'seed' must be an integer in [0, ");
-  ExpectErrorMentions([] { TrainConfig::FromJson(Json::parse(R"({"seed": 18446744073709551616})")); },
-                      "'seed' must be an integer");
-  ExpectErrorMentions([] { TrainConfig::FromJson({{"ddpg", {{"gamma", "0.9"}}}}); },
-                      "'ddpg.gamma' must be a finite number");
-  ExpectErrorMentions([] { TrainConfig::FromJson({{"method", "ppo"}}); },
-                      "'method' must be one of her, goalgail, cf-goalgail");
-  ExpectErrorMentions([] { TrainConfig::FromJson({{"threads", 1000}}).Validate(); },
-                      "'threads' must be an integer in [1, 256]");
-  ExpectErrorMentions([] { TrainConfig::FromJson({{"batch_size", 99999999}}).Validate(); },
-                      "'batch_size'");
+  ExpectErrorMentions(
+      [] {
+        TrainConfig::FromJson({{"epochs", 1.9}});
+      },
+      "'epochs' must be an integer in [-2147483648, 2147483647], got 1.9");
+  ExpectErrorMentions(
+      [] {
+        TrainConfig::FromJson({{"epochs", 1e20}});
+      },
+      "'epochs' must be an integer");
+  ExpectErrorMentions(
+      [] {
+        TrainConfig::FromJson({{"seed", -1}});
+      },
+      "'seed' must be an integer in [0, ");
+  ExpectErrorMentions(
+      [] { TrainConfig::FromJson(Json::parse(R"({"seed": 18446744073709551616})")); },
+      "'seed' must be an integer");
+  ExpectErrorMentions(
+      [] {
+        TrainConfig::FromJson({{"ddpg", {{"gamma", "0.9"}}}});
+      },
+      "'ddpg.gamma' must be a finite number");
+  ExpectErrorMentions(
+      [] {
+        TrainConfig::FromJson({{"method", "ppo"}});
+      },
+      "'method' must be one of her, goalgail, cf-goalgail");
+  ExpectErrorMentions(
+      [] {
+        TrainConfig::FromJson({{"threads", 1000}}).Validate();
+      },
+      "'threads' must be an integer in [1, 256]");
+  ExpectErrorMentions(
+      [] {
+        TrainConfig::FromJson({{"batch_size", 99999999}}).Validate();
+      },
+      "'batch_size'");
   // a number JSON cannot hold is a clear error, not an escaped parse exception
   Json j = Json::object();
   ApplyOverride(j, "scm.cf_sigma=1e999");
   ExpectErrorMentions([&j] { TrainConfig::FromJson(j); }, "'scm.cf_sigma' must be a finite number");
-  ExpectErrorMentions([] { Json k = {{"epochs", 3}}; ApplyOverride(k, "epochs.x=1"); },
-                      "'epochs' is not a group of keys");
-  EXPECT_EQ(TrainConfig::FromJson({{"seed", 18446744073709551615ull}}).seed, 18446744073709551615ull);
+  ExpectErrorMentions(
+      [] {
+        Json k = {{"epochs", 3}};
+        ApplyOverride(k, "epochs.x=1");
+      },
+      "'epochs' is not a group of keys");
+  EXPECT_EQ(TrainConfig::FromJson({{"seed", 18446744073709551615ull}}).seed,
+            18446744073709551615ull);
 }
 
 // configs written before the counterfactual keys moved into scm still read, into scm
@@ -134,8 +172,11 @@ TEST(TrainConfigTest, TopLevelCounterfactualKeysAreTheScms) {
   EXPECT_EQ(c.scm.cf_source, scm::CounterfactualSource::kExpert);
   EXPECT_FALSE(c.ToJson().contains("cf_sigma"));
   EXPECT_DOUBLE_EQ(c.ToJson()["scm"]["cf_sigma"].get<double>(), 0.1);
-  ExpectErrorMentions([] { TrainConfig::FromJson({{"cf_sigma", 0.1}, {"scm", {{"cf_sigma", 0.2}}}}); },
-                      "'cf_sigma' and 'scm.cf_sigma' both given");
+  ExpectErrorMentions(
+      [] {
+        TrainConfig::FromJson({{"cf_sigma", 0.1}, {"scm", {{"cf_sigma", 0.2}}}});
+      },
+      "'cf_sigma' and 'scm.cf_sigma' both given");
 }
 
 // every member of every config struct is in its Fields list (so saved, read, checked and listed)
@@ -150,8 +191,8 @@ TEST(TrainConfigTest, EveryMemberIsAField) {
 // a value just outside a declared range: at the open or closed end, below or above
 Json OutsideOf(const Bounds& b, bool integer) {
   const double step = integer ? 1.0 : 0.5;
-  const double value = std::isfinite(b.lo) ? (b.lo_open ? b.lo : b.lo - step)
-                                           : (b.hi_open ? b.hi : b.hi + step);
+  const double value =
+      std::isfinite(b.lo) ? (b.lo_open ? b.lo : b.lo - step) : (b.hi_open ? b.hi : b.hi + step);
   return integer ? Json(static_cast<int64_t>(value)) : Json(value);
 }
 
@@ -171,8 +212,11 @@ TEST(TrainConfigTest, EveryDeclaredRangeIsEnforced) {
                         "'" + key.key + (list ? "[0]'" : "'") + " must be");
   }
   EXPECT_GE(ranged, 40);
-  ExpectErrorMentions([] { TrainConfig::FromJson({{"ddpg", {{"hidden", Json::array()}}}}).Validate(); },
-                      "'ddpg.hidden' must be a list of at least 1 value(s), got []");
+  ExpectErrorMentions(
+      [] {
+        TrainConfig::FromJson({{"ddpg", {{"hidden", Json::array()}}}}).Validate();
+      },
+      "'ddpg.hidden' must be a list of at least 1 value(s), got []");
 }
 
 }  // namespace

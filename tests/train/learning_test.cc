@@ -37,8 +37,8 @@ double TrainReach(const std::string& method, int epochs, int cycles, bool bf16 =
   trainer->Train(0, true);
   const double success = trainer->Evaluate(50, 12345);
   std::printf("%s%s%s on FetchReach: last epoch test success %.2f, 50-episode eval %.2f\n",
-              method.c_str(), bf16 ? " (bf16 matmuls)" : "", preset.empty() ? "" : (" " + preset).c_str(),
-              trainer->LastTestSuccess(), success);
+              method.c_str(), bf16 ? " (bf16 matmuls)" : "",
+              preset.empty() ? "" : (" " + preset).c_str(), trainer->LastTestSuccess(), success);
   return success;
 }
 
@@ -47,7 +47,8 @@ TEST(LearningTest, HerLearnsFetchReach) { EXPECT_GE(TrainReach("her", 3, 10), 0.
 // bfloat16 hidden matmuls: with seed 1, 3 epochs gave 0.90 (float32: 1.00), 4 epochs 1.00
 // (where bfloat16 products are native only: emulated, this test takes 20x its time)
 TEST(LearningTest, HerWithBf16MatmulsLearnsFetchReach) {
-  if (!nn::Bf16ProductPath().native) GTEST_SKIP() << "bf16 products: " << nn::Bf16ProductPath().text;
+  if (!nn::Bf16ProductPath().native)
+    GTEST_SKIP() << "bf16 products: " << nn::Bf16ProductPath().text;
   EXPECT_GE(TrainReach("her", 4, 10, true), 0.9);
 }
 TEST(LearningTest, GoalGailLearnsFetchReachFromTenDemos) {
@@ -57,7 +58,8 @@ TEST(LearningTest, CfGoalGailLearnsFetchReachFromTenDemos) {
   EXPECT_GE(TrainReach("cf-goalgail", 8, 10), 0.9);
 }
 // the goalgail-authors preset (success term, lr 1e-4, D after the policy, noise on D's actions):
-// slower than the defaults (lr 1e-4): with seed 1, test success 0.5 at epoch 18, 0.9 at 20, 1.0 from 22
+// slower than the defaults (lr 1e-4): with seed 1, test success 0.5 at epoch 18, 0.9 at 20, 1.0
+// from 22
 TEST(LearningTest, GoalGailOnTheAuthorsPresetLearnsFetchReach) {
   EXPECT_GE(TrainReach("goalgail", 24, 10, false, "goalgail-authors"), 0.9);
 }

@@ -33,8 +33,8 @@ TEST(MemoryEstimateTest, EachPartFollowsItsKey) {
   c.discriminator.batch_size *= 2;
   c.scm.batch_size *= 2;
   const auto doubled = PartsOf(c);
-  for (const char* key : {"batch_size", "buffer_episodes", "discriminator.batch_size",
-                          "scm.batch_size"}) {
+  for (const char* key :
+       {"batch_size", "buffer_episodes", "discriminator.batch_size", "scm.batch_size"}) {
     EXPECT_DOUBLE_EQ(doubled.at(key), 2 * base.at(key)) << key;
   }
   c.ddpg.hidden = {512, 512, 512};

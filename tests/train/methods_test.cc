@@ -49,7 +49,8 @@ TrainConfig CfConfig(scm::CounterfactualSource source) {
 TEST(CounterfactualRowsTest, ComeFromTheConfiguredSourceAndDifferFromThePolicyRows) {
   torch::manual_seed(1);
   const Rows policy = RandomRows(8, 0.0f), expert = RandomRows(8, 1.0f);
-  for (const auto source : {scm::CounterfactualSource::kPolicy, scm::CounterfactualSource::kExpert}) {
+  for (const auto source :
+       {scm::CounterfactualSource::kPolicy, scm::CounterfactualSource::kExpert}) {
     CfGoalGail method(CfConfig(source), kDims, SparseReward);
     Rng rng(2);
     const torch::Tensor rows = method.CounterfactualRows(policy, expert, rng);
@@ -64,7 +65,8 @@ TEST(CounterfactualRowsTest, ComeFromTheConfiguredSourceAndDifferFromThePolicyRo
     EXPECT_FALSE(torch::allclose(rows, plain));
     EXPECT_FALSE(torch::allclose(rows.slice(1, kDims.obs + kDims.goal), from.a));
     // D's policy side of eq. 8 carries them after the policy rows
-    const gail::DiscriminatorBatch batch = gail::AssembleBatch(expert.Tuples(), policy.Tuples(), rows, 0.0);
+    const gail::DiscriminatorBatch batch =
+        gail::AssembleBatch(expert.Tuples(), policy.Tuples(), rows, 0.0);
     EXPECT_EQ(batch.policy_in.size(0), 16);
     EXPECT_TRUE(batch.policy_in.slice(0, 8).equal(rows));
   }
@@ -150,10 +152,12 @@ TEST(AuthorsRewardTest, IsSuccessPlusATenthOfLogDRowByRow) {
 TEST(AuthorsRewardTest, LogDFloorIsTheEpsNotTheClip) {
   // a D that says 0 everywhere: log(0 + 1e-8) = -18.4, beyond the default clip of 10
   const torch::Tensor logits = torch::full({2, 1}, -100.0);
-  const torch::Tensor floor = gail::LogitsToReward(logits, gail::RewardTransform::kLogProb, 100, 1e-8);
+  const torch::Tensor floor =
+      gail::LogitsToReward(logits, gail::RewardTransform::kLogProb, 100, 1e-8);
   EXPECT_NEAR(floor[0][0].item<double>(), std::log(1e-8), 1e-4);
-  EXPECT_NEAR(gail::LogitsToReward(logits, gail::RewardTransform::kLogProb, 10, 0)[0][0].item<double>(),
-              -10.0, 1e-6);
+  EXPECT_NEAR(
+      gail::LogitsToReward(logits, gail::RewardTransform::kLogProb, 10, 0)[0][0].item<double>(),
+      -10.0, 1e-6);
 }
 
 TEST(AuthorsTargetTest, ASuccessTransitionsTargetIsItsRewardClippedToZero) {
@@ -188,7 +192,8 @@ data::Episode ConstantEpisode(int steps, double value) {
 
 // a buffer of FetchReach-sized episodes, all ConstantEpisode(50, value)
 std::unique_ptr<rl::ReplayBuffer> ConstantBuffer(double value, uint64_t seed) {
-  auto buffer = std::make_unique<rl::ReplayBuffer>(kDims.obs, kDims.goal, kDims.action, 50, 4, seed);
+  auto buffer =
+      std::make_unique<rl::ReplayBuffer>(kDims.obs, kDims.goal, kDims.action, 50, 4, seed);
   for (int k = 0; k < 4; ++k) StoreEpisode(ConstantEpisode(50, value), *buffer);
   return buffer;
 }

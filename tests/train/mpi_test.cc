@@ -151,8 +151,7 @@ TEST(MpiTest, AResetDiscriminatorStaysOnTheRanks) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Methods, MpiMethodTest,
-                         ::testing::Values("her", "goalgail", "cf-goalgail"),
-                         [](const auto& info) {
+                         ::testing::Values("her", "goalgail", "cf-goalgail"), [](const auto& info) {
                            std::string name = info.param;
                            name.erase(std::remove(name.begin(), name.end(), '-'), name.end());
                            return name;

@@ -39,8 +39,9 @@ TrainConfig PointConfig() {
 }
 
 struct PointMass {
-  PointMass() : learner(MakeLearner(PointConfig(), {kDim, kDim, kDim}, PointReward)),
-                buffer(kDim, kDim, kDim, kT, 2000, 1) {}
+  PointMass()
+      : learner(MakeLearner(PointConfig(), {kDim, kDim, kDim}, PointReward)),
+        buffer(kDim, kDim, kDim, kT, 2000, 1) {}
 
   // one episode; exploration as baselines: random action with prob 0.3, else pi + N(0, 0.2)
   data::Episode Run(bool explore) {
@@ -51,8 +52,10 @@ struct PointMass {
     obs.desired_goal = {rng.Uniform(-1, 1), rng.Uniform(-1, 1)};
     for (int t = 0; t <= kT; ++t) {
       e.observations.insert(e.observations.end(), obs.observation.begin(), obs.observation.end());
-      e.achieved_goals.insert(e.achieved_goals.end(), obs.observation.begin(), obs.observation.end());
-      e.desired_goals.insert(e.desired_goals.end(), obs.desired_goal.begin(), obs.desired_goal.end());
+      e.achieved_goals.insert(e.achieved_goals.end(), obs.observation.begin(),
+                              obs.observation.end());
+      e.desired_goals.insert(e.desired_goals.end(), obs.desired_goal.begin(),
+                             obs.desired_goal.end());
       if (t == kT) break;
       const std::vector<double> action = learner->Act(obs);
       const bool random = explore && rng.Uniform01() < 0.3;

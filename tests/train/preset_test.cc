@@ -1,7 +1,5 @@
 // Tests of the goalgail-authors preset and the keys it sets: the preset's keys and name in the
 // resolved config, its refusals, and the cycle order as one run sees it.
-#include "cfgail/train/presets.h"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -9,6 +7,7 @@
 #include <sstream>
 
 #include "cfgail/core/error.h"
+#include "cfgail/train/presets.h"
 #include "cfgail/train/trainer.h"
 #include "tests/test_fixtures.h"
 #include "tiny_run.h"

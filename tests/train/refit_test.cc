@@ -46,7 +46,8 @@ class RefitTest : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(RefitTest, RefitsDAloneAndLeavesTheRunAsItWas) {
   const std::string method = GetParam();
-  const fs::path run = FreshDir("refit_test", method), out = FreshDir("refit_test", method + "_out");
+  const fs::path run = FreshDir("refit_test", method),
+                 out = FreshDir("refit_test", method + "_out");
   Trainer::Create(TinyConfig(method), run)->Train(0, true);
   const auto before = Snapshot(run);
 
@@ -85,8 +86,9 @@ TEST_P(RefitTest, RefitsDAloneAndLeavesTheRunAsItWas) {
   while (std::getline(csv, line)) {
     int demo = 0, goal_episode = 0;
     double shift = 0, d = 0, d_end = 0;
-    ASSERT_EQ(std::sscanf(line.c_str(), "%d,%d,%lf,%lf,%lf", &demo, &goal_episode, &shift, &d,
-                          &d_end), 5);
+    ASSERT_EQ(
+        std::sscanf(line.c_str(), "%d,%d,%lf,%lf,%lf", &demo, &goal_episode, &shift, &d, &d_end),
+        5);
     EXPECT_EQ(goal_episode, rows % 4 - 1);
     if (goal_episode < 0) own += d / 2;
     ++rows;
@@ -100,7 +102,8 @@ TEST_P(RefitTest, RefitsDAloneAndLeavesTheRunAsItWas) {
 
   // the same seed gives the same refit; another seed, or D's default relabelling, another one
   const Json again = RefitRun(run, out / "b", options);
-  EXPECT_EQ(ReadFile(out / "a" / "eval_goal_probe.csv"), ReadFile(out / "b" / "eval_goal_probe.csv"));
+  EXPECT_EQ(ReadFile(out / "a" / "eval_goal_probe.csv"),
+            ReadFile(out / "b" / "eval_goal_probe.csv"));
   EXPECT_EQ(again["last_cycle"], r["last_cycle"]);
   RefitOptions other_seed = options;
   other_seed.seed = 6;

@@ -13,8 +13,8 @@
 #include "cfgail/core/json.h"
 #include "cfgail/env/goal_env.h"
 #include "cfgail/train/build_commit.h"
-#include "cfgail/train/run_files.h"
 #include "cfgail/train/run_analysis.h"
+#include "cfgail/train/run_files.h"
 #include "cfgail/train/trainer.h"
 #include "tiny_run.h"
 
@@ -33,7 +33,8 @@ std::string DeterministicProgress(const fs::path& run) {
   {
     std::istringstream header(line);
     std::string col;
-    while (std::getline(header, col, ',')) keep.push_back(col != "wall_s" && col != "time/updates_per_s");
+    while (std::getline(header, col, ','))
+      keep.push_back(col != "wall_s" && col != "time/updates_per_s");
   }
   while (std::getline(in, line)) {
     std::istringstream cells(line);
@@ -64,7 +65,8 @@ TEST_P(ResumeTest, StopAndResumeGivesTheSameRun) {
   EXPECT_EQ(std::count(a.begin(), a.end(), '\n'), 3);
   EXPECT_EQ(a, b);
   // the same policy: identical evaluation on identical seeds
-  EXPECT_EQ(EvaluateRun(straight, 3, 11)["success_rate"], EvaluateRun(resumed, 3, 11)["success_rate"]);
+  EXPECT_EQ(EvaluateRun(straight, 3, 11)["success_rate"],
+            EvaluateRun(resumed, 3, 11)["success_rate"]);
   EXPECT_TRUE(fs::exists(straight / "eval.json"));
   // D along every evaluation step, for the imitation methods: one row per step, each episode's
   // success as the evaluation counts it, D a probability, goal distances that agree with success
@@ -81,7 +83,9 @@ TEST_P(ResumeTest, StopAndResumeGivesTheSameRun) {
       int episode = 0, success = 0, t = 0;
       double d = 0, distance = 0, a[4] = {};
       ASSERT_EQ(std::sscanf(line.c_str(), "%d,%d,%d,%lf,%lf,%lf,%lf,%lf,%lf", &episode, &success,
-                            &t, &d, &distance, &a[0], &a[1], &a[2], &a[3]), 9) << line;
+                            &t, &d, &distance, &a[0], &a[1], &a[2], &a[3]),
+                9)
+          << line;
       EXPECT_EQ(episode, rows / 50);
       EXPECT_EQ(t, rows % 50);
       EXPECT_GT(d, 0.0);
@@ -114,8 +118,9 @@ TEST_P(ResumeTest, StopAndResumeGivesTheSameRun) {
     while (std::getline(csv, line)) {
       int demo = 0, goal_episode = 0;
       double shift = 0, d = 0, d_end = 0;
-      ASSERT_EQ(std::sscanf(line.c_str(), "%d,%d,%lf,%lf,%lf", &demo, &goal_episode, &shift, &d,
-                            &d_end), 5);
+      ASSERT_EQ(
+          std::sscanf(line.c_str(), "%d,%d,%lf,%lf,%lf", &demo, &goal_episode, &shift, &d, &d_end),
+          5);
       ASSERT_EQ(demo, rows / 4);
       ASSERT_EQ(goal_episode, rows % 4 - 1);
       for (double p : {d, d_end}) {
@@ -132,8 +137,11 @@ TEST_P(ResumeTest, StopAndResumeGivesTheSameRun) {
         own_sum += d;
       } else {
         const int gd = demos[demo].goal_dim;
-        EXPECT_NEAR(shift, env::GoalDistance(tests[goal_episode].desired_goals.data(),
-                                             demos[demo].desired_goals.data(), gd), 1e-5) << line;
+        EXPECT_NEAR(shift,
+                    env::GoalDistance(tests[goal_episode].desired_goals.data(),
+                                      demos[demo].desired_goals.data(), gd),
+                    1e-5)
+            << line;
         other_sum += d;
       }
       ++rows;
@@ -182,14 +190,13 @@ TEST(RewardSamplesTest, OlderPerEpochFilesComeFirst) {
   RewardSamples third;
   third.expert = {0.125f};
   AppendRewardSamples(rewards / "samples.csv.gz", 3, third);
-  const auto text = [&] {
-    return Gunzip(ReadFile(rewards / "samples.csv.gz"), "samples.csv.gz");
-  };
+  const auto text = [&] { return Gunzip(ReadFile(rewards / "samples.csv.gz"), "samples.csv.gz"); };
   EXPECT_EQ(text(), "epoch,source,d\n1,expert,0.5\n1,policy,0.25\n2,expert,0.75\n3,expert,0.125\n");
   // epoch 3 again (a resume after a kill): its rows replaced, the earlier ones kept
   third.expert = {0.0625f};
   AppendRewardSamples(rewards / "samples.csv.gz", 3, third);
-  EXPECT_EQ(text(), "epoch,source,d\n1,expert,0.5\n1,policy,0.25\n2,expert,0.75\n3,expert,0.0625\n");
+  EXPECT_EQ(text(),
+            "epoch,source,d\n1,expert,0.5\n1,policy,0.25\n2,expert,0.75\n3,expert,0.0625\n");
 }
 
 // A resume on another OpenBLAS core than the run last trained on says so (its floats differ), once:
@@ -203,7 +210,8 @@ TEST(ResumeBlasCoreTest, AnotherCoreIsWarnedOfOnce) {
   WriteJsonFile(dir / "run.json", run);
   const std::string warning = Trainer::Resume(dir)->RecordResume("on another core");
   EXPECT_NE(warning.find("trained on OpenBLAS core OtherCore, this process uses " + core),
-            std::string::npos) << warning;
+            std::string::npos)
+      << warning;
   EXPECT_NE(warning.find("OPENBLAS_CORETYPE=OtherCore"), std::string::npos) << warning;
   EXPECT_EQ(ReadJsonFile(dir / "run.json")["resumes"][0]["blas_core"], core);
   EXPECT_EQ(Trainer::Resume(dir)->RecordResume("on this core again"), "");
@@ -213,8 +221,9 @@ TEST(ResumeBlasCoreTest, AnotherCoreIsWarnedOfOnce) {
   EXPECT_EQ(Trainer::Resume(dir)->RecordResume("old run"), "");
 }
 
-INSTANTIATE_TEST_SUITE_P(Methods, ResumeTest, ::testing::Values("her", "goalgail", "cf-goalgail",
-                                                         "cf-goalgail+motivator"),
+INSTANTIATE_TEST_SUITE_P(Methods, ResumeTest,
+                         ::testing::Values("her", "goalgail", "cf-goalgail",
+                                           "cf-goalgail+motivator"),
                          [](const auto& info) {
                            std::string n = info.param;
                            for (char& ch : n) {

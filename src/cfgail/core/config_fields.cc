@@ -17,7 +17,8 @@ double ParseBound(const std::string& text, const std::string& range) {
   char* stop = nullptr;
   const double value = std::strtod(bound.c_str(), &stop);
   if (bound.empty() || *stop != '\0') {
-    throw Error("config field range '" + range + "': expected a number or inf, got '" + bound + "'");
+    throw Error("config field range '" + range + "': expected a number or inf, got '" + bound +
+                "'");
   }
   return value;
 }
@@ -35,7 +36,8 @@ std::string BoundText(double value) {
 
 Bounds ParseBounds(const std::string& range) {
   const size_t comma = range.find(',');
-  if (range.size() < 5 || comma == std::string::npos || (range.front() != '[' && range.front() != '(') ||
+  if (range.size() < 5 || comma == std::string::npos ||
+      (range.front() != '[' && range.front() != '(') ||
       (range.back() != ']' && range.back() != ')')) {
     throw Error("config field range '" + range + "': expected [lo, hi] with ( or ) for open ends");
   }

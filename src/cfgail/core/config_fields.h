@@ -81,7 +81,7 @@ struct KeyDoc {
   std::string value;   // its value in the described config, as JSON
   std::string values;  // what it takes: "a number in (0, 1)", "one of relu, tanh", ...
   std::string help;
-  std::string range;   // the declared range ("" for none)
+  std::string range;  // the declared range ("" for none)
 };
 
 template <typename C>
@@ -124,7 +124,8 @@ void ReadFields(const Json& j, const std::string& name, const std::string& path,
   const std::string where = path.empty() ? name : name + ": '" + path + "'";
   MergeKnownKeys(ConfigToJson(config), j, where);
   C::Fields(config, [&](const char* key, auto& field, const FieldSpec&) {
-    if (j.contains(key)) FromJsonValue(j.at(key), name, path.empty() ? key : path + "." + key, field);
+    if (j.contains(key))
+      FromJsonValue(j.at(key), name, path.empty() ? key : path + "." + key, field);
   });
 }
 
@@ -169,8 +170,9 @@ void FromJsonValue(const Json& j, const std::string& name, const std::string& pa
   } else if constexpr (std::is_integral_v<T>) {
     // integers only: 1.9 or 1e20 are not silently truncated or wrapped
     if (!HoldsInteger<T>(j)) {
-      Fail(where, "an integer in [" + std::to_string(std::numeric_limits<T>::min()) + ", " +
-                      std::to_string(std::numeric_limits<T>::max()) + "]",
+      Fail(where,
+           "an integer in [" + std::to_string(std::numeric_limits<T>::min()) + ", " +
+               std::to_string(std::numeric_limits<T>::max()) + "]",
            j);
     }
     out = j.get<T>();
@@ -202,7 +204,6 @@ void FromJsonValue(const Json& j, const std::string& name, const std::string& pa
     ReadFields(j, name, path, out);
   }
 }
-
 
 // a value convertible to any member type: T{AnyMember{} x N} compiles for N up to T's members
 struct AnyMember {

@@ -262,8 +262,7 @@ void ReplaceWith(const fs::path& staged, const fs::path& target, IfTargetExists 
 
 int RemoveStaleStaging(const fs::path& target, StagingScope scope) {
   const std::string prefix = StagingPrefix(target);
-  return RemoveStagingWhere(FolderOf(target), scope,
-                            [&](const std::string&) { return prefix; });
+  return RemoveStagingWhere(FolderOf(target), scope, [&](const std::string&) { return prefix; });
 }
 
 int RemoveStaleStagingIn(const fs::path& folder, StagingScope scope) {

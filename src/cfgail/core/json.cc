@@ -23,7 +23,8 @@ Json MergeKnownKeys(const Json& defaults, const Json& j, const std::string& wher
   for (const auto& [key, value] : j.items()) {
     if (!defaults.contains(key)) {
       std::string known;
-      for (const auto& [name, unused] : defaults.items()) known += (known.empty() ? "" : ", ") + name;
+      for (const auto& [name, unused] : defaults.items())
+        known += (known.empty() ? "" : ", ") + name;
       throw Error(where + ": unknown key '" + key + "' (expected one of " + known + ")");
     }
     merged[key] = value;

@@ -84,7 +84,10 @@ std::string ShownBytes(double bytes) {
     ++unit;
   }
   char text[32];
-  std::snprintf(text, sizeof(text), unit == 0 ? "%.0f %s" : bytes < 10 ? "%.2g %s" : "%.3g %s",
+  std::snprintf(text, sizeof(text),
+                unit == 0    ? "%.0f %s"
+                : bytes < 10 ? "%.2g %s"
+                             : "%.3g %s",
                 bytes, units[unit]);
   return text;
 }

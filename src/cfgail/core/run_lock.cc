@@ -86,7 +86,8 @@ RunLock::RunLock(const std::filesystem::path& dir, LockMode mode) {
     const std::string holder = HolderPid(fd_);
     close(fd_);
     if (holder == std::to_string(getpid())) {
-      throw Error(dir.string() + ": already open in this process (a run is written by one "
+      throw Error(dir.string() +
+                  ": already open in this process (a run is written by one "
                   "trainer at a time: let the other go before opening it again)");
     }
     throw Error(dir.string() + ": in use by another process (pid " + holder + ")");

@@ -47,9 +47,9 @@ void StageAndPromote(const fs::path& staged, const fs::path& target, const std::
   WriteFileAtomic(staged_data / kHdf5FileName, bytes);
   WriteJsonFile(staged_data / kMetadataFileName, MetadataToJson(metadata, bytes.size() / 1e6));
   fs::create_directories(target);
-  ReplaceWith(staged_data, target / kDataFolder,
-              overwrite == Overwrite::kOwnDataset ? IfTargetExists::kReplace
-                                                  : IfTargetExists::kRefuse);
+  ReplaceWith(
+      staged_data, target / kDataFolder,
+      overwrite == Overwrite::kOwnDataset ? IfTargetExists::kReplace : IfTargetExists::kRefuse);
 }
 
 }  // namespace

@@ -32,13 +32,13 @@ inline constexpr double kEnvDt = 0.04;
 // The quantities of a goal observation that the experts use. Reach (10-D) has no object: its
 // object fields stay zero.
 struct FetchView {
-  Vec3 grip;           // grip_pos, obs 0-2 (both layouts)
-  Vec3 object;         // object_pos, obs 3-5
-  Vec3 rel;            // object_pos - grip_pos, obs 6-8
-  double finger_sum;   // r + l finger qpos (0 closed, 0.1 fully open); obs 9-10 (Reach 3-4)
-  Vec3 object_vel;     // absolute object velocity in m/s: (obs 14-16 + obs 20-22) / dt
-  Vec3 grip_vel;       // grip site velocity in m/s: obs 20-22 / dt (Reach 5-7)
-  Vec3 goal;           // desired_goal
+  Vec3 grip;          // grip_pos, obs 0-2 (both layouts)
+  Vec3 object;        // object_pos, obs 3-5
+  Vec3 rel;           // object_pos - grip_pos, obs 6-8
+  double finger_sum;  // r + l finger qpos (0 closed, 0.1 fully open); obs 9-10 (Reach 3-4)
+  Vec3 object_vel;    // absolute object velocity in m/s: (obs 14-16 + obs 20-22) / dt
+  Vec3 grip_vel;      // grip site velocity in m/s: obs 20-22 / dt (Reach 5-7)
+  Vec3 goal;          // desired_goal
 };
 
 // Reads `obs`; throws Error when its observation is neither 10-D nor 25-D or a goal is not 3-D.

@@ -214,8 +214,8 @@ std::vector<double> SlideAction(const env::GoalObservation& obs) {
   // drive: low, the leading corner behind the puck on its line; ramp up to the speed whose
   // impact slides the puck to the goal
   if (on_line) {
-    const double speed = std::min(v.grip_vel.Xy().Norm() + kSlideRamp,
-                                  SlideGripperSpeed(to_goal.Norm()));
+    const double speed =
+        std::min(v.grip_vel.Xy().Norm() + kSlideRamp, SlideGripperSpeed(to_goal.Norm()));
     return ClippedAction(SlideDrive(v, u, corner, speed), 0.0);
   }
   // approach the strike point behind the puck

@@ -61,22 +61,20 @@ std::vector<double> SlideExpert::Act(const env::GoalObservation& obs) {
 std::vector<double> SlideExpert::StrikeAction(const FetchView& view, StrikeState& state) {
   const Strike& strike = state.strike;
   // release once the struck puck slides clear or the drive ran out
-  if (state.since_release < 0 && (SlideSeparated(view, strike.dir, SlideCorner(strike.dir)) ||
-                                  state.step >= kMaxDriveSteps)) {
+  if (state.since_release < 0 &&
+      (SlideSeparated(view, strike.dir, SlideCorner(strike.dir)) || state.step >= kMaxDriveSteps)) {
     state.since_release = 0;
   }
   // after release: one back-off step, then stay still
   if (state.since_release >= 0) {
-    return ClippedAction(state.since_release++ == 0 ? strike.dir * -kBackoffAction : Vec3{},
-                         0.0);
+    return ClippedAction(state.since_release++ == 0 ? strike.dir * -kBackoffAction : Vec3{}, 0.0);
   }
   // drive along the strike direction, ramping the speed up
   const double speed = std::min(kRamp * (++state.step), strike.speed);
   return ClippedAction(SlideDrive(view, strike.dir, SlideCorner(strike.dir), speed), 0.0);
 }
 
-Vec3 SlideExpert::Simulate(const env::GoalObservation& obs, const Strike& strike,
-                           int steps_left) {
+Vec3 SlideExpert::Simulate(const env::GoalObservation& obs, const Strike& strike, int steps_left) {
   StrikeState state{strike};
   env::GoalObservation o = obs;
   for (int i = 0; i < steps_left; ++i) o = env_.Step(StrikeAction(ViewOf(o), state)).obs;
@@ -105,7 +103,9 @@ SlideExpert::Strike SlideExpert::PlanStrike(const env::GoalObservation& obs) {
     }
     return travelled;
   };
-  auto searching = [&] { return best_error >= kPlanTolerance && last_candidates_ < kMaxCandidates; };
+  auto searching = [&] {
+    return best_error >= kPlanTolerance && last_candidates_ < kMaxCandidates;
+  };
 
   // shooting: from a strike straight at the goal, turn by the miss angle and scale the speed by
   // the square root of the distance ratio (the sliding distance grows with the speed squared)
@@ -116,10 +116,9 @@ SlideExpert::Strike SlideExpert::PlanStrike(const env::GoalObservation& obs) {
     if (travelled.Norm() > kMinTravel) {
       candidate.dir = RotateXy(candidate.dir, AngleXy(travelled, to_goal));
     }
-    candidate.speed =
-        std::clamp(candidate.speed * std::clamp(std::sqrt(to_goal.Norm() / travel),
-                                                kMinSpeedRatio, kMaxSpeedRatio),
-                   kMinSpeed, kMaxSpeed);
+    candidate.speed = std::clamp(candidate.speed * std::clamp(std::sqrt(to_goal.Norm() / travel),
+                                                              kMinSpeedRatio, kMaxSpeedRatio),
+                                 kMinSpeed, kMaxSpeed);
   }
   // pattern search around the best: try the four neighbours, halve the steps when none improves
   double angle_step = kAngleStep, speed_step = kSpeedStep;

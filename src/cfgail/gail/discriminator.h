@@ -27,12 +27,13 @@ struct DiscriminatorConfig {
   double lr = 1e-3;
   int batch_size = 256;
   int updates_per_cycle = 40;
-  double grad_penalty = 0.0;   // lambda of the gradient penalty on expert/policy interpolates (0 = off)
-  double reward_clip = 10.0;   // |r| clip of the log transforms
+  double grad_penalty =
+      0.0;  // lambda of the gradient penalty on expert/policy interpolates (0 = off)
+  double reward_clip = 10.0;  // |r| clip of the log transforms
   // eps inside the log transforms: log(D + eps), -log(1 - D + eps); 0: the exact logs (from the
   // logits), floored by reward_clip alone
   double reward_eps = 0.0;
-  double relabel_p = 0.8;      // HER 'future' share of the expert tuples D trains on
+  double relabel_p = 0.8;  // HER 'future' share of the expert tuples D trains on
   PolicyGoals policy_goals = PolicyGoals::kRelabelled;  // and of the policy tuples: see PolicyGoals
   // std of the Gaussian noise added to the actions of both sides (expert, policy, counterfactual
   // and mismatched rows) before each update, then clipped to [-1, 1]; 0: none
@@ -57,7 +58,8 @@ struct DiscriminatorConfig {
     visit("reward_clip", c.reward_clip, {"(0, inf)", "|r| clip of the log transforms of D"});
     visit("reward_eps", c.reward_eps,
           {"[0, 1)", "eps inside the log transforms, log(D + eps) (0: exact logs)"});
-    visit("relabel_p", c.relabel_p, {"[0, 1]", "HER 'future' share of the goals of D's expert rows"});
+    visit("relabel_p", c.relabel_p,
+          {"[0, 1]", "HER 'future' share of the goals of D's expert rows"});
     visit("policy_goals", c.policy_goals,
           {"", "goals of D's policy rows: relabelled as the expert's, or each row's own"});
     visit("action_noise", c.action_noise,
@@ -74,9 +76,9 @@ struct DiscriminatorConfig {
 
 struct DiscriminatorMetrics {
   double loss = 0.0;
-  double accuracy = 0.0;      // share of expert with D > 0.5 and policy with D < 0.5
-  double d_expert = 0.0;      // mean D on the expert batch
-  double d_policy = 0.0;      // mean D on the policy batch
+  double accuracy = 0.0;  // share of expert with D > 0.5 and policy with D < 0.5
+  double d_expert = 0.0;  // mean D on the expert batch
+  double d_policy = 0.0;  // mean D on the policy batch
   double grad_penalty = 0.0;
 };
 

@@ -2,7 +2,8 @@
 // (s, g, a) ~ D_E; the policy side the policy's tuples (s, g, a) ~ D_pi, then eq. 8's
 // counterfactual rows D_pi^cf (made by scm/counterfactuals.h, absent for GoalGAIL's eq. 7), then
 // goal-mismatched expert rows (discriminator.mismatch_p, beyond the paper); optionally both sides'
-// actions blurred by Gaussian noise (discriminator.action_noise, GoalGAIL's code). Includes LibTorch.
+// actions blurred by Gaussian noise (discriminator.action_noise, GoalGAIL's code). Includes
+// LibTorch.
 #pragma once
 
 #include <torch/torch.h>

@@ -15,9 +15,9 @@ namespace cfgail::gail {
 
 // How the reward is made from D's probability p = sigmoid(logit).
 enum class RewardTransform {
-  kProb,       // r = D                    "d" (the paper, section 4)
-  kLogProb,    // r = log D                "log-d" (GoalGAIL's, <= 0)
-  kNegLog1m,   // r = -log(1 - D)          "neg-log-1m-d" (>= 0)
+  kProb,      // r = D                    "d" (the paper, section 4)
+  kLogProb,   // r = log D                "log-d" (GoalGAIL's, <= 0)
+  kNegLog1m,  // r = -log(1 - D)          "neg-log-1m-d" (>= 0)
 };
 
 // eq. 7 / eq. 8 as binary cross-entropy on logits: expert tuples towards 1, policy (and

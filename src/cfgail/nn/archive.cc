@@ -34,8 +34,8 @@ void LoadArchive(const std::string& path, const std::string& what, const std::st
     }
     read(archive);
   } catch (const c10::Error& e) {
-    throw Error(path + ": not a readable " + what + " checkpoint (" +
-                e.what_without_backtrace() + ")");
+    throw Error(path + ": not a readable " + what + " checkpoint (" + e.what_without_backtrace() +
+                ")");
   }
 }
 

@@ -18,8 +18,9 @@ std::string BlasCore() {
   // name alone would claim kernels that cannot be what runs
   for (const char* avx512 : {"SkylakeX", "Cooperlake", "SapphireRapids"}) {
     if (name == avx512 && !__builtin_cpu_supports("avx512f")) {
-      return name + " (as OPENBLAS_CORETYPE names it; this CPU cannot execute AVX-512, so its "
-                    "products do not run these kernels: pick a core it has, e.g. Haswell)";
+      return name +
+             " (as OPENBLAS_CORETYPE names it; this CPU cannot execute AVX-512, so its "
+             "products do not run these kernels: pick a core it has, e.g. Haswell)";
     }
   }
   return name;
@@ -43,8 +44,9 @@ Bf16Products DecideBf16Path() {
   const char* emulate = std::getenv("CFGAIL_NO_NATIVE_BF16");
   if (emulate != nullptr && std::string(emulate) == "1") {
     at::globalContext().setUserEnabledMkldnn(false);
-    return {false, "emulated (CFGAIL_NO_NATIVE_BF16=1: oneDNN off, as on a CPU without native "
-                   "bfloat16)"};
+    return {false,
+            "emulated (CFGAIL_NO_NATIVE_BF16=1: oneDNN off, as on a CPU without native "
+            "bfloat16)"};
   }
   const std::string feature = CpuBf16Feature();
   if (feature.empty()) return {false, "emulated (this CPU has neither AVX-512 BF16 nor AMX-BF16)"};

@@ -12,15 +12,16 @@
 namespace cfgail::nn {
 
 struct NormaliserConfig {
-  double eps = 0.01;          // floor of the std (baselines norm_eps)
-  double clip_raw = 200.0;    // raw values are clipped to [-clip_raw, clip_raw] first (clip_obs)
-  double clip_range = 5.0;    // normalised values are clipped to [-clip_range, clip_range]
+  double eps = 0.01;        // floor of the std (baselines norm_eps)
+  double clip_raw = 200.0;  // raw values are clipped to [-clip_raw, clip_raw] first (clip_obs)
+  double clip_range = 5.0;  // normalised values are clipped to [-clip_range, clip_range]
 
   template <typename Self, typename Visit>
   static void Fields(Self& c, Visit&& visit) {
     visit("eps", c.eps, {"(0, inf)", "floor of the std of observations and goals"});
     visit("clip_raw", c.clip_raw, {"(0, inf)", "raw values are clipped to +-clip_raw first"});
-    visit("clip_range", c.clip_range, {"(0, inf)", "normalised values are clipped to +-clip_range"});
+    visit("clip_range", c.clip_range,
+          {"(0, inf)", "normalised values are clipped to +-clip_range"});
   }
 };
 

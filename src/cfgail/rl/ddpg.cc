@@ -113,8 +113,8 @@ torch::Tensor Ddpg::TargetQ(const DdpgBatch& batch) {
   // y = r + gamma (1 - stop) Q'(s', pi'(s')), clipped (eq. 9): [B, 1]
   Impl& m = *impl_;
   torch::NoGradGuard no_grad;
-  const auto next_q = m.QOf(m.critic_target, batch.next_critic_in,
-                            m.Forward(m.actor_target, batch.next_actor_in));
+  const auto next_q =
+      m.QOf(m.critic_target, batch.next_critic_in, m.Forward(m.actor_target, batch.next_actor_in));
   auto bootstrap = batch.stop_bootstrap.defined()
                        ? (1.0 - batch.stop_bootstrap) * (config_.gamma * next_q)
                        : config_.gamma * next_q;

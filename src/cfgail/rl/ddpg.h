@@ -22,13 +22,13 @@ struct DdpgConfig {
   std::vector<int> hidden = {256, 256, 256};  // actor and critic widths
   double actor_lr = 1e-3;
   double critic_lr = 1e-3;
-  double polyak = 0.95;      // target = polyak * target + (1 - polyak) * online
+  double polyak = 0.95;  // target = polyak * target + (1 - polyak) * online
   double gamma = 0.98;
-  double action_l2 = 1.0;    // weight of mean(pi^2) in the actor loss
+  double action_l2 = 1.0;         // weight of mean(pi^2) in the actor loss
   bool clip_target = true;        // clip y to [low, high] / (1 - gamma)
   double clip_target_low = -1.0;  // in units of the horizon 1/(1-gamma): -1 for rewards in [-1, 0]
   double clip_target_high = 0.0;  // in the same units: 0 for rewards <= 0, 1 for rewards in [0, 1]
-  double bc_weight = 0.0;    // weight of the behaviour-cloning term on expert data (0 = off)
+  double bc_weight = 0.0;         // weight of the behaviour-cloning term on expert data (0 = off)
   // hidden-layer matmuls of the updates in bfloat16 (nn::ForwardBf16; float32 weights, Adam and
   // output layers; speed measured there); rollouts stay float32. Off by default.
   bool bf16_matmul = false;
@@ -41,16 +41,18 @@ struct DdpgConfig {
     visit("polyak", c.polyak, {"[0, 1]", "target = polyak * target + (1 - polyak) * online"});
     visit("gamma", c.gamma, {"(0, 1)", "discount factor"});
     visit("action_l2", c.action_l2, {"[0, inf)", "weight of mean(pi^2) in the actor loss"});
-    visit("clip_target", c.clip_target, {"", "clip the critic's target y to [low, high] / (1 - gamma)"});
+    visit("clip_target", c.clip_target,
+          {"", "clip the critic's target y to [low, high] / (1 - gamma)"});
     visit("clip_target_low", c.clip_target_low,
           {"", "lower clip of y in units of the horizon 1 / (1 - gamma)"});
     visit("clip_target_high", c.clip_target_high,
           {"", "upper clip of y in units of the horizon 1 / (1 - gamma)"});
-    visit("bc_weight", c.bc_weight, {"[0, inf)", "weight of behaviour cloning on expert data (0: off)"});
+    visit("bc_weight", c.bc_weight,
+          {"[0, inf)", "weight of behaviour cloning on expert data (0: off)"});
     visit("bf16_matmul", c.bf16_matmul, {"", "hidden-layer products of the updates in bfloat16"});
   }
 
-  void Validate() const;  // throws Error on a bad value
+  void Validate() const;    // throws Error on a bad value
   double ClipLow() const;   // lower bound of y: clip_target_low / (1 - gamma)
   double ClipHigh() const;  // upper bound of y: clip_target_high / (1 - gamma)
   Json ToJson() const;
@@ -65,9 +67,10 @@ struct DdpgBatch {
   torch::Tensor rewards;         // [B, 1]
   torch::Tensor next_actor_in;   // [B, actor_in_dim]
   torch::Tensor next_critic_in;  // [B, critic_in_dim]
-  torch::Tensor stop_bootstrap;  // [B, 1] 1 where the target is r only (success), else 0; may be undefined
-  torch::Tensor bc_actor_in;     // [E, actor_in_dim] expert inputs for the BC term; may be undefined
-  torch::Tensor bc_actions;      // [E, action_dim]
+  torch::Tensor
+      stop_bootstrap;  // [B, 1] 1 where the target is r only (success), else 0; may be undefined
+  torch::Tensor bc_actor_in;  // [E, actor_in_dim] expert inputs for the BC term; may be undefined
+  torch::Tensor bc_actions;   // [E, action_dim]
 };
 
 struct DdpgMetrics {
@@ -118,7 +121,7 @@ class Ddpg {
   // every parameter of the four networks, in a fixed order
   std::vector<torch::Tensor> Parameters() const;
 
- // the networks, targets and optimisers (defined in ddpg.cc)
+  // the networks, targets and optimisers (defined in ddpg.cc)
   struct Impl;
 
  private:

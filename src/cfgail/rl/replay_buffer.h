@@ -12,8 +12,8 @@
 namespace cfgail::rl {
 
 // reward[i] for next_achieved[i, goal_dim] against goal[i, goal_dim], i < n.
-using RewardFn = std::function<void(const float* next_achieved, const float* goal, int n,
-                                    float* reward)>;
+using RewardFn =
+    std::function<void(const float* next_achieved, const float* goal, int n, float* reward)>;
 
 // HER 'future' relabelling (as baselines' her_sampler): the goal of transition t (of an episode
 // of T steps) becomes the achieved goal ag_{t'} at t' = t + 1 + offset, offset in [0, T - t), so
@@ -24,16 +24,16 @@ int FutureGoalIndex(int t, int horizon, int offset);
 // A batch of transitions, row-major float arrays of `size` rows.
 struct TransitionBatch {
   int size = 0;
-  std::vector<float> obs;          // [B, obs_dim]      s_t
-  std::vector<float> next_obs;     // [B, obs_dim]      s_{t+1}
-  std::vector<float> achieved;     // [B, goal_dim]     ag_t
-  std::vector<float> next_achieved;// [B, goal_dim]     ag_{t+1}
-  std::vector<float> goals;        // [B, goal_dim]     g (relabelled or original)
-  std::vector<float> actions;      // [B, action_dim]   a_t
-  std::vector<float> rewards;      // [B]               RewardFn(ag_{t+1}, g)
-  std::vector<int> episode;        // [B] episode slot of each row
-  std::vector<int> t;              // [B] time index of each row
-  std::vector<int> goal_t;         // [B] -1: original goal; else the future index whose ag_{goal_t} is g
+  std::vector<float> obs;            // [B, obs_dim]      s_t
+  std::vector<float> next_obs;       // [B, obs_dim]      s_{t+1}
+  std::vector<float> achieved;       // [B, goal_dim]     ag_t
+  std::vector<float> next_achieved;  // [B, goal_dim]     ag_{t+1}
+  std::vector<float> goals;          // [B, goal_dim]     g (relabelled or original)
+  std::vector<float> actions;        // [B, action_dim]   a_t
+  std::vector<float> rewards;        // [B]               RewardFn(ag_{t+1}, g)
+  std::vector<int> episode;          // [B] episode slot of each row
+  std::vector<int> t;                // [B] time index of each row
+  std::vector<int> goal_t;  // [B] -1: original goal; else the future index whose ag_{goal_t} is g
 };
 
 // Fixed-horizon episodes in a ring of `capacity_episodes` slots (oldest overwritten first).
@@ -76,8 +76,8 @@ class ReplayBuffer {
   void CheckSlot(int slot) const;  // throws Error unless 0 <= slot < NumEpisodes()
 
   int obs_dim_, goal_dim_, action_dim_, horizon_, capacity_;
-  int size_ = 0;   // stored episodes
-  int next_ = 0;   // slot written next
+  int size_ = 0;  // stored episodes
+  int next_ = 0;  // slot written next
   std::vector<float> obs_, achieved_, goals_, actions_;
   Rng rng_;
 };

@@ -34,10 +34,10 @@ struct CausalModel::Impl {
   Vae u_vae;  // q^u(u | s, g, a), d^u(u) -> (s, g, a)
   Vae m_vae;  // q^m(m | s, g, u), d^m(m) -> (s, g, u)
   torch::optim::Adam u_optimiser, m_optimiser;
-  torch::Tensor mu_u_star;  // [u_dim] float64, running mean of e_u
-  int64_t mu_u_count = 0;   // rows behind mu_u_star
+  torch::Tensor mu_u_star;                        // [u_dim] float64, running mean of e_u
+  int64_t mu_u_count = 0;                         // rows behind mu_u_star
   std::vector<torch::Tensor> u_params, m_params;  // the VAEs' parameters' handles, listed once
-  Collective* world;        // the ranks whose gradients each step averages (null: one process)
+  Collective* world;  // the ranks whose gradients each step averages (null: one process)
 
   Impl(int s, int g, int a, const ScmConfig& config, Collective* world_in)
       : s_dim(s),
@@ -188,8 +188,8 @@ void CausalModel::AddToInferenceNoise(const torch::Tensor& e_u) {
     batch_mean = e_u.to(torch::kFloat64).mean(0);
   } else {
     // the rows of every rank: [sum of e_u over the rows | rows], summed over the ranks
-    torch::Tensor sums = torch::cat({e_u.to(torch::kFloat64).sum(0),
-                                     torch::tensor({static_cast<double>(n)}, torch::kFloat64)});
+    torch::Tensor sums = torch::cat(
+        {e_u.to(torch::kFloat64).sum(0), torch::tensor({static_cast<double>(n)}, torch::kFloat64)});
     impl.world->Sum(sums.data_ptr<double>(), sums.numel());
     n = static_cast<int64_t>(sums[-1].item<double>());
     if (n == 0) return;

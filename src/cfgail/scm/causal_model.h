@@ -27,13 +27,13 @@ struct ScmConfig {
   int m_dim = 16;                        // size of the motivator m
   std::vector<int> hidden = {256, 256};  // encoder and decoder widths of both VAEs
   double lr = 1e-3;
-  double kl_weight = 1.0;                // weight of the KL term in eq. 4 and eq. 5
+  double kl_weight = 1.0;  // weight of the KL term in eq. 4 and eq. 5
   int batch_size = 256;
-  int pretrain_iterations = 2000;        // Algorithm 1, n
-  int updates_per_cycle = 10;            // finetuning steps per cycle
+  int pretrain_iterations = 2000;  // Algorithm 1, n
+  int updates_per_cycle = 10;      // finetuning steps per cycle
   // counterfactuals (eq. 6 and eq. 8's D_pi^cf)
-  double cf_sigma = 0.05;                // std (m) of g' ~ N(g, diag(sigma^2))
-  double cf_per_sample = 1.0;            // counterfactual rows per source row on D's policy side
+  double cf_sigma = 0.05;      // std (m) of g' ~ N(g, diag(sigma^2))
+  double cf_per_sample = 1.0;  // counterfactual rows per source row on D's policy side
   CounterfactualSource cf_source = CounterfactualSource::kPolicy;
   // both VAEs' hidden-layer products in bfloat16 (nn::ForwardBf16), as ddpg.bf16_matmul
   bool bf16_matmul = false;
@@ -48,8 +48,10 @@ struct ScmConfig {
     visit("batch_size", c.batch_size, {"[1, 1048576]", "rows of an SCM batch"});
     visit("pretrain_iterations", c.pretrain_iterations,
           {"[0, 100000000]", "SCM updates on the demos before training (Algorithm 1, n)"});
-    visit("updates_per_cycle", c.updates_per_cycle, {"[0, 1000000]", "SCM finetuning updates per cycle"});
-    visit("cf_sigma", c.cf_sigma, {"[0, inf)", "std (m) of the counterfactual goals g' ~ N(g, sigma^2)"});
+    visit("updates_per_cycle", c.updates_per_cycle,
+          {"[0, 1000000]", "SCM finetuning updates per cycle"});
+    visit("cf_sigma", c.cf_sigma,
+          {"[0, inf)", "std (m) of the counterfactual goals g' ~ N(g, sigma^2)"});
     visit("cf_per_sample", c.cf_per_sample,
           {"(0, 64]", "counterfactual rows per source row on D's policy side"});
     visit("cf_source", c.cf_source,
@@ -84,7 +86,8 @@ class CausalModel {
               Collective* world = nullptr);
 
   // One alternating step (Fig. 2): update the u-VAE on (s, g, a) with eq. 4, sample u from the
-  // updated q^u, update the m-VAE on (s, g, u) with eq. 5. s [B, s_dim], g [B, g_dim], a [B, a_dim].
+  // updated q^u, update the m-VAE on (s, g, u) with eq. 5. s [B, s_dim], g [B, g_dim], a [B,
+  // a_dim].
   ScmMetrics Update(const torch::Tensor& s, const torch::Tensor& g, const torch::Tensor& a);
   // Update, then mu_u* over the same rows from the e_u the step drew u around (the updated
   // encoder's): what UpdateInferenceNoise(s, g, a) right after Update computes, without

@@ -12,8 +12,7 @@ CounterfactualGoals SampleCounterfactualGoals(const std::vector<float>& g_raw, i
                                               const ScmConfig& config,
                                               const nn::Normaliser& goal_norm, Rng& rng) {
   const int sources = static_cast<int>(g_raw.size()) / goal_dim;
-  const int count =
-      std::max(1, static_cast<int>(std::lround(config.cf_per_sample * sources)));
+  const int count = std::max(1, static_cast<int>(std::lround(config.cf_per_sample * sources)));
   CounterfactualGoals out;
   out.rows.resize(count);
   out.raw.resize(static_cast<size_t>(count) * goal_dim);
@@ -21,8 +20,8 @@ CounterfactualGoals SampleCounterfactualGoals(const std::vector<float>& g_raw, i
   for (int i = 0; i < count; ++i) {
     out.rows[i] = i % sources;
     for (int k = 0; k < goal_dim; ++k) {
-      out.raw[i * goal_dim + k] = g_raw[out.rows[i] * goal_dim + k] +
-                                  static_cast<float>(config.cf_sigma * rng.Normal());
+      out.raw[i * goal_dim + k] =
+          g_raw[out.rows[i] * goal_dim + k] + static_cast<float>(config.cf_sigma * rng.Normal());
     }
   }
   out.normalised = nn::NormalisedRows(goal_norm, out.raw, count);
@@ -43,9 +42,9 @@ Counterfactuals MakeCounterfactuals(CausalModel& model, const torch::Tensor& s,
   // abduction and prediction: m' = e_m(s, g', e_u(s, g, a)) (eq. 6)
   ScopedPhase phase("cf/motivators");
   cf.s = s.index_select(0, cf.goals.index);
-  cf.m_prime = model.CounterfactualMotivator(cf.s, g.index_select(0, cf.goals.index),
-                                             a.index_select(0, cf.goals.index),
-                                             cf.goals.normalised);
+  cf.m_prime =
+      model.CounterfactualMotivator(cf.s, g.index_select(0, cf.goals.index),
+                                    a.index_select(0, cf.goals.index), cf.goals.normalised);
   // the current policy's action for the counterfactual motivator
   cf.a_prime = actor(cf.s, cf.goals.normalised, cf.m_prime);
   return cf;

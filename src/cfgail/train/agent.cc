@@ -39,8 +39,7 @@ Metrics MetricMeans::Means() const {
   return out;
 }
 
-Agent::Agent(const TrainConfig& config, AgentDims dims, rl::RewardFn env_reward,
-             Collective* world)
+Agent::Agent(const TrainConfig& config, AgentDims dims, rl::RewardFn env_reward, Collective* world)
     : impl_(std::make_unique<Impl>()) {
   impl_->learner = MakeLearner(config, dims, std::move(env_reward), world);
 }
@@ -75,8 +74,7 @@ Metrics Agent::UpdatePolicy(rl::ReplayBuffer& policy, rl::ReplayBuffer* expert) 
 void Agent::ResetDiscriminator(const gail::DiscriminatorConfig& config) {
   auto* goalgail = dynamic_cast<GoalGail*>(impl_->learner.get());
   if (goalgail == nullptr) {
-    throw Error("method " + MethodName(impl_->learner->Config().method) +
-                " has no discriminator");
+    throw Error("method " + MethodName(impl_->learner->Config().method) + " has no discriminator");
   }
   goalgail->ResetDiscriminator(config);
 }
@@ -98,8 +96,6 @@ void Agent::Save(const std::filesystem::path& dir) const { impl_->learner->Save(
 
 void Agent::Load(const std::filesystem::path& dir) { impl_->learner->Load(dir); }
 
-std::string Agent::StateDigest() const {
-  return nn::TensorsDigest(impl_->learner->StateTensors());
-}
+std::string Agent::StateDigest() const { return nn::TensorsDigest(impl_->learner->StateTensors()); }
 
 }  // namespace cfgail::train

@@ -30,6 +30,38 @@ std::string ProgressText(const RunState& run, double updates_per_s) {
   return text;
 }
 
+// episodes_per_cycle exploring episodes stored in R and added to the normalisers; returns how
+// many ended in success
+int CollectEpisodes(RunState& run, ExplorationPolicy& explorer, rl::ReplayBuffer& R) {
+  int successes = 0;
+  for (int k = 0; k < run.config.episodes_per_cycle; ++k) {
+    ScopedPhase phase("rollouts");
+    const data::Episode e = RunEpisode(
+        *run.env, explorer, SplitSeed(SplitSeed(run.rank_seed, kTrainEpisodes), run.episodes++));
+    StoreEpisode(e, R);
+    ScopedPhase normalisers("normalisers");
+    run.agent->UpdateNormalisers(e, run.norm_rng);
+    run.env_steps += e.Steps();
+    successes += e.FinalSuccess();
+  }
+  return successes;
+}
+
+// an epoch's progress row: mean metrics (over the ranks) and counters (summed over the ranks)
+Metrics EpochRow(const RunState& run, const MetricMeans& means, int train_successes,
+                 double update_s) {
+  const TrainConfig& c = run.config;
+  Metrics row = means.Means();
+  row["train/success_rate"] =
+      static_cast<double>(train_successes) / (c.cycles * c.episodes_per_cycle);
+  row["time/updates_per_s"] = c.cycles * c.updates_per_cycle / std::max(update_s, 1e-9);
+  AverageOverRanks(row, run.world);
+  row["epoch"] = run.epoch;
+  row["episodes"] = SumOverRanks(static_cast<double>(run.episodes), run.world);
+  row["env_steps"] = SumOverRanks(static_cast<double>(run.env_steps), run.world);
+  return row;
+}
+
 }  // namespace
 
 void RunAlgorithm1(RunState& run, int last_epoch, const EpochEnd& end, ProgressLine* progress) {
@@ -54,16 +86,7 @@ void RunAlgorithm1(RunState& run, int last_epoch, const EpochEnd& end, ProgressL
     ++run.epoch;
     for (int cycle = 0; cycle < c.cycles; ++cycle) {
       // interaction with the environment: D_pi <- {(s, g, a) ~ pi}, R <- R u D_pi
-      for (int k = 0; k < c.episodes_per_cycle; ++k) {
-        ScopedPhase phase("rollouts");
-        const data::Episode e = RunEpisode(
-            *run.env, explorer, SplitSeed(SplitSeed(run.rank_seed, kTrainEpisodes), run.episodes++));
-        StoreEpisode(e, R);
-        ScopedPhase normalisers("normalisers");
-        agent.UpdateNormalisers(e, run.norm_rng);
-        run.env_steps += e.Steps();
-        train_successes += e.FinalSuccess();
-      }
+      train_successes += CollectEpisodes(run, explorer, R);
       const Clock::time_point update_start = Clock::now();
       // SCM finetuning: D_SCM <- D_E u D_pi, updates of eq. 4 and eq. 5
       means.Add(agent.FinetuneScm(R, D_E));
@@ -80,16 +103,8 @@ void RunAlgorithm1(RunState& run, int last_epoch, const EpochEnd& end, ProgressL
                                                               std::max(update_s, 1e-9)));
       }
     }
-    // the epoch's row: mean metrics (over the ranks) and counters (summed over the ranks), the
-    // caller's evaluation, then the checkpoint
-    Metrics row = means.Means();
-    row["train/success_rate"] =
-        static_cast<double>(train_successes) / (c.cycles * c.episodes_per_cycle);
-    row["time/updates_per_s"] = c.cycles * c.updates_per_cycle / std::max(update_s, 1e-9);
-    AverageOverRanks(row, run.world);
-    row["epoch"] = run.epoch;
-    row["episodes"] = SumOverRanks(static_cast<double>(run.episodes), run.world);
-    row["env_steps"] = SumOverRanks(static_cast<double>(run.env_steps), run.world);
+    // the epoch's row, the caller's evaluation, then the checkpoint
+    Metrics row = EpochRow(run, means, train_successes, update_s);
     end.evaluate(row);
     run.wall_s += SecondsSince(epoch_start);
     row["wall_s"] = run.wall_s;

@@ -59,13 +59,15 @@ fs::path PartOf(const fs::path& checkpoint, int rank) {
 // is damaged, not unchecked
 void CheckFileHashes(const Json& state, const fs::path& dir, int rank, const std::string& where) {
   if (!state.contains("files") || !state["files"].is_object() || state["files"].empty()) {
-    throw Error(where + ": names no file hashes ('files'): expected the SHA-256 of every "
+    throw Error(where +
+                ": names no file hashes ('files'): expected the SHA-256 of every "
                 "checkpoint file");
   }
   const Json files = JsonGet<Json>(state, "files", where);
   const std::string prefix = rank == 0 ? "" : PartName(rank) + "/";
   for (const auto& [name, hash] : files.items()) {
-    const bool in_part = rank == 0 ? name.find('/') == std::string::npos : name.rfind(prefix, 0) == 0;
+    const bool in_part =
+        rank == 0 ? name.find('/') == std::string::npos : name.rfind(prefix, 0) == 0;
     if (!in_part) continue;
     const fs::path file = dir / name;
     if (!hash.is_string() || Sha256HexOfFile(file) != hash.get<std::string>()) {
@@ -79,9 +81,8 @@ std::vector<Metrics> ReadRows(const Json& state, const std::string& where) {
   std::vector<Metrics> rows;
   const Json all = JsonGet<Json>(state, "rows", where);
   for (const Json& r : all) {
-    const bool numbers = r.is_object() && std::all_of(r.begin(), r.end(), [](const Json& v) {
-                           return v.is_number();
-                         });
+    const bool numbers = r.is_object() && std::all_of(r.begin(), r.end(),
+                                                      [](const Json& v) { return v.is_number(); });
     if (!numbers || !r.contains("test/success_rate")) {
       throw Error(where + ": progress row " + std::to_string(rows.size() + 1) +
                   " must be an object of numbers with 'test/success_rate'");
@@ -93,10 +94,15 @@ std::vector<Metrics> ReadRows(const Json& state, const std::string& where) {
 
 // this rank's counters and RNG states
 Json RankState(const RunState& run) {
-  return {{"epoch", run.epoch}, {"episodes", run.episodes}, {"env_steps", run.env_steps},
-          {"wall_s", run.wall_s}, {"scm_pretrained", run.scm_pretrained},
-          {"explore_rng", run.explore_rng.State()}, {"cf_rng", run.cf_rng.State()},
-          {"norm_rng", run.norm_rng.State()}, {"log_rng", run.log_rng.State()},
+  return {{"epoch", run.epoch},
+          {"episodes", run.episodes},
+          {"env_steps", run.env_steps},
+          {"wall_s", run.wall_s},
+          {"scm_pretrained", run.scm_pretrained},
+          {"explore_rng", run.explore_rng.State()},
+          {"cf_rng", run.cf_rng.State()},
+          {"norm_rng", run.norm_rng.State()},
+          {"log_rng", run.log_rng.State()},
           {"torch_rng", ToHex(at::detail::getDefaultCPUGenerator().get_state())}};
 }
 
@@ -168,7 +174,8 @@ void SaveCheckpointOfRanks(const RunState& run, const fs::path& target, const fs
         }
         if (got["digest"] != report["digest"]) {
           throw Error(target.string() + ": at epoch " + std::to_string(run.epoch) + " rank " +
-                      std::to_string(r) + "'s networks or normalisers differ from rank 0's "
+                      std::to_string(r) +
+                      "'s networks or normalisers differ from rank 0's "
                       "(the ranks diverged)");
         }
       }

@@ -10,8 +10,9 @@ namespace {
 const char* const kWhere = "train config";
 
 void Require(bool ok, const std::string& key, const std::string& expected, const Json& value) {
-  if (!ok) throw Error(std::string(kWhere) + ": '" + key + "' must be " + expected + ", got " +
-                       value.dump());
+  if (!ok)
+    throw Error(std::string(kWhere) + ": '" + key + "' must be " + expected + ", got " +
+                value.dump());
 }
 
 }  // namespace

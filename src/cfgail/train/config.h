@@ -51,8 +51,8 @@ struct TrainConfig {
   std::string env = "FetchPush";
   Method method = Method::kCfGoalGail;
   uint64_t seed = 0;
-  int threads = 1;                 // LibTorch threads of this process
-  int ranks = 1;                   // MPI ranks of the run: set from mpirun -np at the start
+  int threads = 1;  // LibTorch threads of this process
+  int ranks = 1;    // MPI ranks of the run: set from mpirun -np at the start
 
   // loop sizes (an epoch = cycles x (episodes_per_cycle rollouts, updates_per_cycle updates))
   int epochs = 50;
@@ -61,15 +61,15 @@ struct TrainConfig {
   int updates_per_cycle = 40;
   int batch_size = 256;
   int test_episodes = 10;
-  int buffer_episodes = 20000;     // 1e6 transitions of 50 steps
+  int buffer_episodes = 20000;  // 1e6 transitions of 50 steps
 
   // exploration and relabelling
-  double noise_eps = 0.2;          // Gaussian action noise std (of max action 1)
-  double random_eps = 0.3;         // probability of a uniformly random action
-  double future_p = 0.8;           // HER 'future' share, replay_k = 4 (D's: discriminator.relabel_p)
+  double noise_eps = 0.2;   // Gaussian action noise std (of max action 1)
+  double random_eps = 0.3;  // probability of a uniformly random action
+  double future_p = 0.8;    // HER 'future' share, replay_k = 4 (D's: discriminator.relabel_p)
 
   // demonstrations (goalgail, cf-goalgail)
-  std::string demos;               // dataset folder; empty: record num_demos with the expert
+  std::string demos;  // dataset folder; empty: record num_demos with the expert
   int num_demos = 10;
   // GoalGAIL's recipe (Ding et al. 2019): r = log D with the bootstrap stopped where the
   // (relabelled) goal is reached and a gradient penalty on D. The paper writes r = D: with the
@@ -83,7 +83,7 @@ struct TrainConfig {
   double success_reward = 0.0;
   double d_reward_weight = 1.0;
   TargetClip target_clip = TargetClip::kRewardRange;
-  int expert_mix = 0;              // expert transitions appended to each DDPG batch
+  int expert_mix = 0;                     // expert transitions appended to each DDPG batch
   bool stop_bootstrap_on_success = true;  // y = r where the (relabelled) goal is reached
   CycleOrder cycle_order = CycleOrder::kDiscriminatorFirst;
   // the named preset (presets.h) whose keys this config was started with; "" for none
@@ -96,8 +96,9 @@ struct TrainConfig {
   PolicyInput policy_input = PolicyInput::kStateGoalMotivator;
 
   // logging
-  int reward_samples = 512;        // D samples per side and epoch, in rewards/samples.csv.gz
-  std::vector<int> trajectory_epochs;  // epochs (1-based) whose per-step D is written (Fig. 6); empty: first, middle, last
+  int reward_samples = 512;            // D samples per side and epoch, in rewards/samples.csv.gz
+  std::vector<int> trajectory_epochs;  // epochs (1-based) whose per-step D is written (Fig. 6);
+                                       // empty: first, middle, last
 
   nn::NormaliserConfig normaliser;
   rl::DdpgConfig ddpg;
@@ -119,18 +120,22 @@ struct TrainConfig {
     visit("updates_per_cycle", c.updates_per_cycle, {"[1, 100000]", "DDPG updates per cycle"});
     visit("batch_size", c.batch_size, {"[1, 1048576]", "transitions of a DDPG batch"});
     visit("test_episodes", c.test_episodes, {"[1, 1000000]", "test episodes after each epoch"});
-    visit("buffer_episodes", c.buffer_episodes, {"[1, 1000000]", "episodes the replay buffer holds"});
-    visit("noise_eps", c.noise_eps, {"[0, inf)", "std of the Gaussian action noise (max action 1)"});
+    visit("buffer_episodes", c.buffer_episodes,
+          {"[1, 1000000]", "episodes the replay buffer holds"});
+    visit("noise_eps", c.noise_eps,
+          {"[0, inf)", "std of the Gaussian action noise (max action 1)"});
     visit("random_eps", c.random_eps, {"[0, 1]", "probability of a uniformly random action"});
     visit("future_p", c.future_p, {"[0, 1]", "HER 'future' share of relabelled DDPG goals"});
     visit("demos", c.demos, {"", "demonstration dataset folder; empty: record num_demos"});
-    visit("num_demos", c.num_demos, {"[1, 2147483647]", "demonstrations (at most 100000 recorded)"});
+    visit("num_demos", c.num_demos,
+          {"[1, 2147483647]", "demonstrations (at most 100000 recorded)"});
     visit("reward", c.reward, {"", "transform T of D in the reward: d, log-d, neg-log-1m-d"});
     visit("success_reward", c.success_reward,
           {"[0, inf)", "weight of the env's success signal in the reward (0: demos only)"});
     visit("d_reward_weight", c.d_reward_weight, {"[0, inf)", "weight of T(D) in the reward"});
     visit("target_clip", c.target_clip, {"", "clip of DDPG's target for the D-rewarded methods"});
-    visit("expert_mix", c.expert_mix, {"[0, 1048576]", "expert transitions added to each DDPG batch"});
+    visit("expert_mix", c.expert_mix,
+          {"[0, 1048576]", "expert transitions added to each DDPG batch"});
     visit("stop_bootstrap_on_success", c.stop_bootstrap_on_success,
           {"", "y = r where the (relabelled) goal is reached"});
     visit("cycle_order", c.cycle_order, {"", "order of the D and policy updates in a cycle"});

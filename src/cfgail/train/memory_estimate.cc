@@ -16,11 +16,11 @@ constexpr double kFloat = 4.0;
 // discriminator.batch_size 262144 +7.85 GB, scm.batch_size 262144 +2.27 GB (CliTest checks
 // that the estimate stays within 2x of such runs).
 constexpr double kProcessBytes = 2.2e8;  // LibTorch, MuJoCo, the env and small buffers
-constexpr double kDdpgCopies = 10;   // weights, gradients, moments, targets, act cache, checkpoint
-constexpr double kDdpgBatch = 3;     // the batch through actor, critic and target critic
-constexpr double kNetCopies = 6;     // D's and the VAEs' weights, gradients, moments, checkpoint
-constexpr double kDBatch = 10;       // both sides, the penalty's interpolates and its double backward
-constexpr double kScmBatch = 18;     // a batch through both VAEs' encoders and decoders
+constexpr double kDdpgCopies = 10;  // weights, gradients, moments, targets, act cache, checkpoint
+constexpr double kDdpgBatch = 3;    // the batch through actor, critic and target critic
+constexpr double kNetCopies = 6;    // D's and the VAEs' weights, gradients, moments, checkpoint
+constexpr double kDBatch = 10;    // both sides, the penalty's interpolates and its double backward
+constexpr double kScmBatch = 18;  // a batch through both VAEs' encoders and decoders
 
 // weights and biases of an MLP in -> hidden... -> out
 double Parameters(int in, const std::vector<int>& hidden, int out) {
@@ -48,8 +48,8 @@ std::vector<MemoryPart> EstimateMemory(const TrainConfig& c, AgentDims dims, int
   const int actor_in = cf ? (c.PolicyOnMotivatorOnly() ? 0 : sg) + c.scm.m_dim : sg;
   // an episode in a buffer: obs and achieved goals [T+1], goals and actions [T] (a buffer fills
   // as the run goes: counted full)
-  const double episode = kFloat * ((horizon + 1.0) * (dims.obs + dims.goal) +
-                                   horizon * (dims.goal + dims.action));
+  const double episode =
+      kFloat * ((horizon + 1.0) * (dims.obs + dims.goal) + horizon * (dims.goal + dims.action));
   const double ddpg = Parameters(actor_in, c.ddpg.hidden, dims.action) +
                       Parameters(actor_in + dims.action, c.ddpg.hidden, 1);
   std::vector<MemoryPart> parts = {
@@ -61,15 +61,18 @@ std::vector<MemoryPart> EstimateMemory(const TrainConfig& c, AgentDims dims, int
     const double d = Parameters(sga, c.discriminator.hidden, 1);
     parts.push_back({"discriminator.hidden", kNetCopies * kFloat * d});
     parts.push_back({"discriminator.batch_size",
-                     BatchBytes(kDBatch, c.discriminator.batch_size, c.discriminator.hidden), true});
+                     BatchBytes(kDBatch, c.discriminator.batch_size, c.discriminator.hidden),
+                     true});
     parts.push_back({"num_demos", c.num_demos * episode});
   }
   if (cf) {
     // the two VAEs, an encoder and a decoder each
     const double latent = std::max(c.scm.u_dim, c.scm.m_dim);
-    const double vae = Parameters(sga, c.scm.hidden, 2 * latent) + Parameters(latent, c.scm.hidden, sga);
+    const double vae =
+        Parameters(sga, c.scm.hidden, 2 * latent) + Parameters(latent, c.scm.hidden, sga);
     parts.push_back({"scm.hidden", 2 * kNetCopies * kFloat * vae});
-    parts.push_back({"scm.batch_size", BatchBytes(kScmBatch, c.scm.batch_size, c.scm.hidden), true});
+    parts.push_back(
+        {"scm.batch_size", BatchBytes(kScmBatch, c.scm.batch_size, c.scm.hidden), true});
   }
   return parts;
 }
@@ -91,8 +94,8 @@ void CheckMemory(const TrainConfig& config, AgentDims dims, int horizon) {
   const double total = PeakBytes(parts);
   const AvailableMemory available = MemoryAvailable();
   if (total <= available.bytes) return;
-  const MemoryPart& largest = *std::max_element(
-      parts.begin(), parts.end(), [](const MemoryPart& a, const MemoryPart& b) {
+  const MemoryPart& largest =
+      *std::max_element(parts.begin(), parts.end(), [](const MemoryPart& a, const MemoryPart& b) {
         return a.key.empty() || (!b.key.empty() && a.bytes < b.bytes);
       });
   // the key's value as config.json writes it

@@ -32,7 +32,7 @@ void Append(rl::TransitionBatch& a, const rl::TransitionBatch& b) {
 
 // `batch` normalised (the actions and rewards as they are)
 Rows NormaliseRows(const rl::TransitionBatch& b, const nn::Normaliser& obs_norm,
-               const nn::Normaliser& goal_norm, int action_dim) {
+                   const nn::Normaliser& goal_norm, int action_dim) {
   Rows r;
   r.n = b.size;
   r.s = nn::NormalisedRows(obs_norm, b.obs, b.size);
@@ -55,8 +55,8 @@ rl::DdpgConfig DdpgConfigForReward(const TrainConfig& c) {
     return d;
   }
   const gail::DiscriminatorConfig& disc = c.discriminator;
-  const double clip =
-      disc.reward_eps > 0 ? std::min(disc.reward_clip, -std::log(disc.reward_eps)) : disc.reward_clip;
+  const double clip = disc.reward_eps > 0 ? std::min(disc.reward_clip, -std::log(disc.reward_eps))
+                                          : disc.reward_clip;
   double low = 0.0, high = 0.0;  // of T(D)
   switch (c.reward) {
     case gail::RewardTransform::kProb:
@@ -97,7 +97,7 @@ Learner::Learner(const TrainConfig& config, AgentDims dims, rl::RewardFn env_rew
       ddpg_(actor_in_dim, dims.obs + dims.goal, dims.action, ddpg, world) {}
 
 rl::TransitionBatch Learner::SampleTransitions(rl::ReplayBuffer& buffer, int rows,
-                                              double relabel_p) const {
+                                               double relabel_p) const {
   return buffer.Sample(rows, relabel_p, env_reward_);
 }
 
@@ -117,9 +117,9 @@ void Learner::UpdateNormalisers(const data::Episode& episode, Rng& rng) {
   std::vector<float> goals(static_cast<size_t>(steps) * gd);
   for (int t = 0; t < steps; ++t) {
     const bool relabel = rng.Uniform01() < config_.future_p;
-    const int future =
-        rl::FutureGoalIndex(t, steps, static_cast<int>(rng.UniformInt(steps - t)));
-    const double* g = relabel ? &episode.achieved_goals[future * gd] : &episode.desired_goals[t * gd];
+    const int future = rl::FutureGoalIndex(t, steps, static_cast<int>(rng.UniformInt(steps - t)));
+    const double* g =
+        relabel ? &episode.achieved_goals[future * gd] : &episode.desired_goals[t * gd];
     for (int k = 0; k < gd; ++k) goals[t * gd + k] = static_cast<float>(g[k]);
   }
   obs_norm_.Update(obs.data(), steps);
@@ -156,7 +156,7 @@ Metrics Learner::FinetuneScm(rl::ReplayBuffer&, rl::ReplayBuffer&) { return {}; 
 Metrics Learner::UpdateDiscriminator(rl::ReplayBuffer&, rl::ReplayBuffer&, Rng&) { return {}; }
 
 rl::TransitionBatch Learner::SamplePolicyTransitions(rl::ReplayBuffer& policy,
-                                                    rl::ReplayBuffer* expert) const {
+                                                     rl::ReplayBuffer* expert) const {
   // batch_size rows of R relabelled at future_p, then expert_mix rows of D_E relabelled alike
   rl::TransitionBatch b = policy.Sample(config_.batch_size, config_.future_p, env_reward_);
   if (config_.expert_mix > 0 && expert) {
@@ -223,7 +223,8 @@ scm::Counterfactuals Learner::Counterfactuals(const Rows& source, Rng& rng) {
 torch::Tensor Learner::CounterfactualRows(const Rows&, const Rows&, Rng&) { return {}; }
 
 void Learner::Save(const std::filesystem::path& dir) const {
-  WriteJsonFile(dir / "normalisers.json", Json{{"obs", obs_norm_.State()}, {"goal", goal_norm_.State()}});
+  WriteJsonFile(dir / "normalisers.json",
+                Json{{"obs", obs_norm_.State()}, {"goal", goal_norm_.State()}});
   ddpg_.Save((dir / "ddpg.pt").string());
 }
 
@@ -279,8 +280,7 @@ gail::DiscriminatorBatch GoalGail::DiscriminatorBatchFor(rl::ReplayBuffer& polic
   Rows p, e;
   {
     ScopedPhase phase("d/sampling");
-    p = Sample(policy, c.batch_size,
-               c.policy_goals == gail::PolicyGoals::kOwn ? 0.0 : c.relabel_p);
+    p = Sample(policy, c.batch_size, c.policy_goals == gail::PolicyGoals::kOwn ? 0.0 : c.relabel_p);
     e = Sample(expert, c.batch_size, c.relabel_p);
   }
   // eq. 8's batch (eq. 7 without counterfactual rows)
@@ -311,8 +311,8 @@ Metrics GoalGail::UpdateDiscriminator(rl::ReplayBuffer& policy, rl::ReplayBuffer
 }
 
 void GoalGail::ResetDiscriminator(const gail::DiscriminatorConfig& config) {
-  disc_ = std::make_unique<gail::Discriminator>(dims_.obs + dims_.goal + dims_.action, config,
-                                                world_);
+  disc_ =
+      std::make_unique<gail::Discriminator>(dims_.obs + dims_.goal + dims_.action, config, world_);
 }
 
 void GoalGail::Save(const std::filesystem::path& dir) const {
@@ -400,8 +400,8 @@ scm::Counterfactuals CfGoalGail::Counterfactuals(const Rows& source, Rng& rng) {
     ScopedPhase phase("cf/actions");
     return ddpg_.Act(WithMotivator(s, g, m));
   };
-  return scm::MakeCounterfactuals(scm_, source.s, source.g, source.a, source.g_raw, goal_norm_,
-                                  rng, actor);
+  return scm::MakeCounterfactuals(scm_, source.s, source.g, source.a, source.g_raw, goal_norm_, rng,
+                                  actor);
 }
 
 torch::Tensor CfGoalGail::CounterfactualRows(const Rows& policy, const Rows& expert, Rng& rng) {

@@ -67,8 +67,7 @@ class Learner {
   virtual Metrics PretrainScm(rl::ReplayBuffer& expert);
   virtual Metrics FinetuneScm(rl::ReplayBuffer& policy, rl::ReplayBuffer& expert);
   // The reward update (eq. 7 / eq. 8): none for her.
-  virtual Metrics UpdateDiscriminator(rl::ReplayBuffer& policy, rl::ReplayBuffer& expert,
-                                      Rng& rng);
+  virtual Metrics UpdateDiscriminator(rl::ReplayBuffer& policy, rl::ReplayBuffer& expert, Rng& rng);
   // The policy update: DDPG's critic on eq. 9 and actor on eq. 10, then the target networks.
   // `expert` (may be null) feeds the optional expert_mix rows and behaviour-cloning term.
   Metrics UpdatePolicy(rl::ReplayBuffer& policy, rl::ReplayBuffer* expert);
@@ -128,8 +127,8 @@ class GoalGail : public Learner {
   // One update's two sides (eq. 7, eq. 8 with counterfactual rows): expert and policy tuples
   // sampled as the discriminator config says, counterfactuals and mismatched rows added, and
   // both sides' actions noised (discriminator.action_noise).
-  gail::DiscriminatorBatch DiscriminatorBatchFor(rl::ReplayBuffer& policy,
-                                                 rl::ReplayBuffer& expert, Rng& rng);
+  gail::DiscriminatorBatch DiscriminatorBatchFor(rl::ReplayBuffer& policy, rl::ReplayBuffer& expert,
+                                                 Rng& rng);
   // A freshly initialised D (torch's global RNG) with `config` in place of the current one, over
   // the same ranks (rank 0's initial weights, gradients averaged).
   void ResetDiscriminator(const gail::DiscriminatorConfig& config);

@@ -37,10 +37,12 @@ Preset GoalGailAuthors() {
        "env.goal_weight 1 (sandbox/envs/pick_n_place/pick_n_place_gym.py:26) x success "
        "|g - ag'| < terminal_eps 0.05 (her.py:127-171)"},
       {"stop_bootstrap_on_success=true", "terminate_bootstrapping (baselines/her/ddpg.py:343-346)"},
-      {"target_clip=nonpositive", "clip_return = goal_weight 0: (-inf, 0] (ddpg.py:343-346, config.py:172)"},
+      {"target_clip=nonpositive",
+       "clip_return = goal_weight 0: (-inf, 0] (ddpg.py:343-346, config.py:172)"},
       {"expert_mix=96", "expert_batch_size 96 beside 256 policy rows (ddpg.py:245-253)"},
       {"cycle_order=policy-then-d",
-       "rollout, 40 policy batches, target update, then 20 D batches (sandbox/algos/gail/train.py:72-90)"},
+       "rollout, 40 policy batches, target update, then 20 D batches "
+       "(sandbox/algos/gail/train.py:72-90)"},
       {"discriminator.hidden=[256,256]", "sandbox/algos/gail/gail.py"},
       {"discriminator.activation=tanh", "gail.py"},
       {"discriminator.lr=0.001", "gail.py"},
@@ -48,8 +50,10 @@ Preset GoalGailAuthors() {
       {"discriminator.updates_per_cycle=20", "train.py:72-90"},
       {"discriminator.batch_size=256", "train.py:72-90: 256 policy + 256 expert"},
       {"discriminator.relabel_p=0.8", "expert side relabelled 80 % future (replay_k 4)"},
-      {"discriminator.policy_goals=own", "policy batch sampled with its own goals (sandbox/algos/gail/train.py)"},
-      {"discriminator.action_noise=0.15", "Gaussian 0.15 x max_u on both sides' actions (train.py:45,57)"},
+      {"discriminator.policy_goals=own",
+       "policy batch sampled with its own goals (sandbox/algos/gail/train.py)"},
+      {"discriminator.action_noise=0.15",
+       "Gaussian 0.15 x max_u on both sides' actions (train.py:45,57)"},
       {"ddpg.hidden=[256,256]", "pnp*.py variant"},
       {"ddpg.actor_lr=0.0001", "pnp*.py variant"},
       {"ddpg.critic_lr=0.0001", "pnp*.py variant"},
@@ -84,8 +88,10 @@ std::string Wrapped(const std::string& text, size_t width) {
     word.clear();
   };
   for (char ch : text) {
-    if (ch == ' ') flush_word();
-    else word += ch;
+    if (ch == ' ')
+      flush_word();
+    else
+      word += ch;
   }
   flush_word();
   return out + line + "\n";

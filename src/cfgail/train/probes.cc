@@ -52,7 +52,8 @@ std::vector<float> ProbeEpisodeRewards(Learner& learner, const data::Episode& ep
   torch::Tensor g = FloatRows(episode.desired_goals, steps, episode.goal_dim);
   learner.ObsNorm().Normalise(s.data_ptr<float>(), steps, s.data_ptr<float>());
   learner.GoalNorm().Normalise(g.data_ptr<float>(), steps, g.data_ptr<float>());
-  return nn::TensorValues(d->Prob(gail::JoinTuples({s, g, FloatRows(episode.actions, steps, episode.action_dim)})));
+  return nn::TensorValues(
+      d->Prob(gail::JoinTuples({s, g, FloatRows(episode.actions, steps, episode.action_dim)})));
 }
 
 CounterfactualQuality ProbeCounterfactuals(Learner& learner, rl::ReplayBuffer& expert, int rows,

@@ -26,8 +26,9 @@ data::Episode RunEpisode(env::GoalEnv& env, expert::Policy& policy, uint64_t see
   episode.seed = seed;
   env::GoalObservation obs = env.Reset(seed);
   policy.Reset();
-  AppendObservation(obs, env::GoalReached(obs.achieved_goal.data(), obs.desired_goal.data(),
-                                          env.GoalDim(), env.DistanceThreshold()),
+  AppendObservation(obs,
+                    env::GoalReached(obs.achieved_goal.data(), obs.desired_goal.data(),
+                                     env.GoalDim(), env.DistanceThreshold()),
                     episode);
   // step until the time limit truncates the episode (Fetch tasks never terminate)
   for (int t = 0; t < env.MaxEpisodeSteps(); ++t) {
@@ -73,7 +74,8 @@ void StoreEpisode(const data::Episode& episode, rl::ReplayBuffer& buffer) {
     return std::vector<float>(v.begin(), v.begin() + static_cast<long>(count));
   };
   const std::vector<float> obs = to_float(episode.observations, episode.observations.size());
-  const std::vector<float> achieved = to_float(episode.achieved_goals, episode.achieved_goals.size());
+  const std::vector<float> achieved =
+      to_float(episode.achieved_goals, episode.achieved_goals.size());
   // the goal of step t is the desired goal observed before it, rows 0..T-1
   const std::vector<float> goals =
       to_float(episode.desired_goals, static_cast<size_t>(steps) * episode.goal_dim);

@@ -16,7 +16,8 @@ namespace {
 // The goal-sensitivity probe: mean D along each demo (all steps, and the last kProbeEndSteps)
 // with its own goal, then with the goal of each of `goal_sources` in its place. A D that rewards
 // reaching the goal scores a demo lower under a goal it does not reach.
-std::vector<GoalProbeRow> ProbeGoals(Trainer& trainer, const std::vector<data::Episode>& goal_sources) {
+std::vector<GoalProbeRow> ProbeGoals(Trainer& trainer,
+                                     const std::vector<data::Episode>& goal_sources) {
   std::vector<GoalProbeRow> rows;
   const std::vector<data::Episode>& demos = trainer.Demos();
   auto probe = [&](int demo, int goal_episode, double shift, const data::Episode& e) {
@@ -91,8 +92,10 @@ Json RefitRun(const fs::path& run_dir, const fs::path& out_dir, const RefitOptio
   Json changed = trainer->Config().ToJson();
   for (const std::string& o : options.overrides) ApplyOverride(changed, o);
   const TrainConfig config = TrainConfig::FromJson(changed);
-  const Metrics last = trainer->RefitDiscriminator(config.discriminator, options.cycles, options.seed);
-  const std::vector<data::Episode> tests = trainer->TestEpisodes(options.episodes, options.episode_seed);
+  const Metrics last =
+      trainer->RefitDiscriminator(config.discriminator, options.cycles, options.seed);
+  const std::vector<data::Episode> tests =
+      trainer->TestEpisodes(options.episodes, options.episode_seed);
   fs::create_directories(out_dir);
   Json result = {{"run", run_dir.string()},
                  {"env", trainer->Config().env},

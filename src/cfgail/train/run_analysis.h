@@ -23,11 +23,12 @@ Json EvaluateRun(const std::filesystem::path& run_dir, int episodes, uint64_t se
                  bool write_rewards = false);
 
 struct RefitOptions {
-  int cycles = 100;                    // cycles of D updates (discriminator.updates_per_cycle each)
-  std::vector<std::string> overrides;  // "discriminator.<key>=<value>" changes of the run's D config
-  int episodes = 100;                  // evaluation episodes whose goals the probe uses
-  uint64_t episode_seed = 1000003;     // their seed (EvaluateRun's default: the same goals)
-  uint64_t seed = 0;                   // the refit's torch, sampling and counterfactual seed
+  int cycles = 100;  // cycles of D updates (discriminator.updates_per_cycle each)
+  std::vector<std::string>
+      overrides;                    // "discriminator.<key>=<value>" changes of the run's D config
+  int episodes = 100;               // evaluation episodes whose goals the probe uses
+  uint64_t episode_seed = 1000003;  // their seed (EvaluateRun's default: the same goals)
+  uint64_t seed = 0;                // the refit's torch, sampling and counterfactual seed
 };
 
 // Refits D on the checkpoint of `run_dir` (Trainer::RefitDiscriminator) with the run's D config

@@ -83,7 +83,8 @@ void AppendRewardSamples(const std::filesystem::path& path, int epoch,
   if (!std::filesystem::exists(path)) {
     // a run begun by an older binary kept one rewards/epoch_<k>.csv (source,d) per epoch
     for (int k = 1; k < epoch; ++k) {
-      const std::filesystem::path old = path.parent_path() / ("epoch_" + std::to_string(k) + ".csv");
+      const std::filesystem::path old =
+          path.parent_path() / ("epoch_" + std::to_string(k) + ".csv");
       if (!std::filesystem::exists(old)) continue;
       std::istringstream rows(ReadFile(old));
       std::string line;

@@ -2,8 +2,8 @@
 
 #include <torch/torch.h>
 
-#include <array>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -25,8 +25,8 @@
 #include "cfgail/rl/replay_buffer.h"
 #include "cfgail/train/agent.h"
 #include "cfgail/train/algorithm.h"
-#include "cfgail/train/checkpoint.h"
 #include "cfgail/train/build_commit.h"
+#include "cfgail/train/checkpoint.h"
 #include "cfgail/train/data_parallel.h"
 #include "cfgail/train/memory_estimate.h"
 #include "cfgail/train/rollout.h"
@@ -74,8 +74,8 @@ constexpr std::array<const char*, 7> kStartEntries = {
     kStartMarker, "checkpoint", "rewards", "demos", "progress.csv", "run.json", "config.json"};
 
 bool IsStartEntry(const fs::path& name) {
-  return IsStagingSibling(name) ||
-         std::find(kStartEntries.begin(), kStartEntries.end(), name.string()) != kStartEntries.end();
+  return IsStagingSibling(name) || std::find(kStartEntries.begin(), kStartEntries.end(),
+                                             name.string()) != kStartEntries.end();
 }
 
 void RemoveWhatAStartWrites(const fs::path& run_dir) {
@@ -106,13 +106,34 @@ std::string ReadRunId(const fs::path& path) {
 }  // namespace
 
 const std::vector<std::string>& ProgressColumns() {
-  static const std::vector<std::string> columns = {
-      "epoch", "env_steps", "episodes", "wall_s", "test/success_rate", "train/success_rate",
-      "time/updates_per_s", "losses/critic", "losses/actor", "losses/q_mean", "losses/bc",
-      "train/reward_mean", "gail/loss", "gail/accuracy", "gail/grad_penalty",
-      "gail/d_expert_mean", "gail/d_expert_std", "gail/d_policy_mean", "gail/d_policy_std",
-      "gail/d_cf_mean", "gail/d_cf_std", "scm/u_recon", "scm/u_kl", "scm/m_recon", "scm/m_kl",
-      "cf/err_cf", "cf/err_plain", "cf/err_random"};
+  static const std::vector<std::string> columns = {"epoch",
+                                                   "env_steps",
+                                                   "episodes",
+                                                   "wall_s",
+                                                   "test/success_rate",
+                                                   "train/success_rate",
+                                                   "time/updates_per_s",
+                                                   "losses/critic",
+                                                   "losses/actor",
+                                                   "losses/q_mean",
+                                                   "losses/bc",
+                                                   "train/reward_mean",
+                                                   "gail/loss",
+                                                   "gail/accuracy",
+                                                   "gail/grad_penalty",
+                                                   "gail/d_expert_mean",
+                                                   "gail/d_expert_std",
+                                                   "gail/d_policy_mean",
+                                                   "gail/d_policy_std",
+                                                   "gail/d_cf_mean",
+                                                   "gail/d_cf_std",
+                                                   "scm/u_recon",
+                                                   "scm/u_kl",
+                                                   "scm/m_recon",
+                                                   "scm/m_kl",
+                                                   "cf/err_cf",
+                                                   "cf/err_plain",
+                                                   "cf/err_random"};
   return columns;
 }
 
@@ -157,6 +178,26 @@ struct Trainer::Impl : RunState {
       : RunState(c, world), run_dir(std::move(dir)), lock(std::move(held)) {}
 
   fs::path DemosDir() const { return run_dir / "demos"; }
+
+  // a new run's files on rank 0, in order: its id, the demos, the first checkpoint, then
+  // progress.csv's header, run.json and last config.json (a directory with config.json is a run
+  // that --resume can open)
+  void WriteFirstFiles(const std::string& command) {
+    run_id = NewRunId();
+    fs::create_directories(run_dir / "rewards");
+    if (config.UsesDemos()) {
+      PrepareDemos();
+      LoadExpertBuffer(true);
+    }
+    SaveCheckpoint(*this, run_dir);
+    WriteProgress();  // the header alone: no epoch yet
+    WriteJsonFile(run_dir / "run.json", Json{{"run_id", run_id},
+                                             {"commit", BuildCommit()},
+                                             {"command", command},
+                                             {"blas_core", nn::BlasCore()},
+                                             {"bf16_products", nn::Bf16ProductPath().text}});
+    WriteJsonFile(run_dir / "config.json", config.ToJson());
+  }
 
   // progress.csv: one row per epoch this trainer's state holds (rank 0 writes it)
   void WriteProgress() const { WriteCsv(run_dir / "progress.csv", ProgressColumns(), rows); }
@@ -217,7 +258,8 @@ struct Trainer::Impl : RunState {
       ScopedPhase phase("epoch/test_episodes");
       const uint64_t seed = SplitSeed(SplitSeed(config.seed, kTestEpisodes), epoch);
       for (int i = 0; i < config.test_episodes; ++i) {
-        if (RankOwns(i, world)) tests.push_back(RunEpisode(*env, agent->Policy(), SplitSeed(seed, i)));
+        if (RankOwns(i, world))
+          tests.push_back(RunEpisode(*env, agent->Policy(), SplitSeed(seed, i)));
       }
     }
     row["test/success_rate"] =
@@ -231,7 +273,8 @@ struct Trainer::Impl : RunState {
     SetMeanStd(row, "gail/d_policy", samples.policy);
     SetMeanStd(row, "gail/d_cf", samples.counterfactual);
     if (TrajectoryEpoch(epoch)) {
-      std::map<std::string, std::vector<float>> by_kind{{"expert", agent->EpisodeRewards(demos[0])}};
+      std::map<std::string, std::vector<float>> by_kind{
+          {"expert", agent->EpisodeRewards(demos[0])}};
       for (const data::Episode& e : tests) {
         const std::string kind = e.FinalSuccess() ? "success" : "failure";
         if (!by_kind.count(kind)) by_kind[kind] = agent->EpisodeRewards(e);
@@ -274,6 +317,41 @@ void CheckBf16Products(const TrainConfig& c) {
 }
 
 // Refuses a config whose networks and buffers cannot fit the memory this process may take.
+// A run goes only into a new or empty directory (nothing a user owns is touched), or over an
+// unfinished start of cfgail's own (its marker file and no config.json: killed before its first
+// checkpoint was complete); checked again once this process holds the directory's lock.
+void CheckStartable(const fs::path& run_dir) {
+  const fs::path marker = run_dir / kStartMarker;
+  if (fs::exists(run_dir / "config.json")) {
+    throw Error(run_dir.string() + ": already holds a run; continue it with --resume " +
+                run_dir.string() + " or choose another --run");
+  }
+  // a start killed while writing its marker leaves only the marker's staging file
+  RemoveStaleStaging(marker, StagingScope::kDeadProcesses);
+  for (const fs::path& p : Entries(run_dir)) {
+    if (p.filename() == ".lock" && !IsRunLockFile(p)) {
+      throw Error(run_dir.string() +
+                  ": holds a .lock that is not a cfgail run lock: choose a "
+                  "new or empty --run directory");
+    }
+    // an unfinished start's own entries are its to remove, any other is the user's
+    if (p.filename() != ".lock" && !(fs::exists(marker) && IsStartEntry(p.filename()))) {
+      throw Error(run_dir.string() + ": not empty and not a cfgail run (no config.json; holds " +
+                  p.filename().string() + "): choose a new or empty --run directory");
+    }
+  }
+}
+
+// the outermost folder that creating `run_dir` creates (run_dir itself if its parent exists)
+fs::path OutermostNewFolder(const fs::path& run_dir) {
+  fs::path created = run_dir;
+  while (!created.parent_path().empty() && created.parent_path() != created &&
+         !fs::exists(created.parent_path())) {
+    created = created.parent_path();
+  }
+  return created;
+}
+
 void CheckFitsMemory(const TrainConfig& c) {
   const std::unique_ptr<env::GoalEnv> env = env::MakeEnv(c.env);
   CheckMemory(c, {env->ObsDim(), env->GoalDim(), env->ActionDim()}, env->MaxEpisodeSteps());
@@ -300,36 +378,9 @@ std::unique_ptr<Trainer> Trainer::Create(const TrainConfig& config_in, const fs:
     SaveCheckpoint(*impl, run_dir);
     return std::unique_ptr<Trainer>(new Trainer(std::move(impl)));
   }
-  // a run goes only into a new or empty directory (nothing a user owns is touched), or over an
-  // unfinished start of cfgail's own (its marker file and no config.json: killed before its first
-  // checkpoint was complete); checked again once this process holds the directory's lock
   const fs::path marker = run_dir / kStartMarker;
-  auto check_empty = [&run_dir, &marker] {
-    if (fs::exists(run_dir / "config.json")) {
-      throw Error(run_dir.string() + ": already holds a run; continue it with --resume " +
-                  run_dir.string() + " or choose another --run");
-    }
-    // a start killed while writing its marker leaves only the marker's staging file
-    RemoveStaleStaging(marker, StagingScope::kDeadProcesses);
-    for (const fs::path& p : Entries(run_dir)) {
-      if (p.filename() == ".lock" && !IsRunLockFile(p)) {
-        throw Error(run_dir.string() + ": holds a .lock that is not a cfgail run lock: choose a "
-                    "new or empty --run directory");
-      }
-      // an unfinished start's own entries are its to remove, any other is the user's
-      if (p.filename() != ".lock" && !(fs::exists(marker) && IsStartEntry(p.filename()))) {
-        throw Error(run_dir.string() + ": not empty and not a cfgail run (no config.json; holds " +
-                    p.filename().string() + "): choose a new or empty --run directory");
-      }
-    }
-  };
-  check_empty();
-  // the outermost folder this start creates, removed again if it fails
-  fs::path created = run_dir;
-  while (!created.parent_path().empty() && created.parent_path() != created &&
-         !fs::exists(created.parent_path())) {
-    created = created.parent_path();
-  }
+  CheckStartable(run_dir);
+  const fs::path created = OutermostNewFolder(run_dir);  // removed again if the start fails
   const bool existed = fs::exists(run_dir);
   const bool lock_existed = fs::exists(run_dir / ".lock");
   fs::create_directories(run_dir);
@@ -337,28 +388,13 @@ std::unique_ptr<Trainer> Trainer::Create(const TrainConfig& config_in, const fs:
   bool ours = false;  // this process holds the lock and has marked the folder
   try {
     auto lock = std::make_unique<RunLock>(run_dir);
-    check_empty();
+    CheckStartable(run_dir);
     // an unfinished start's files go; the marker says the folder is this start's until config.json
     RemoveWhatAStartWrites(run_dir);
     WriteFileAtomic(marker, "a cfgail run being started (no config.json yet)\n");
     ours = true;
     impl = std::make_unique<Impl>(config, run_dir, std::move(lock), world);
-    impl->run_id = NewRunId();
-    fs::create_directories(run_dir / "rewards");
-    if (impl->config.UsesDemos()) {
-      impl->PrepareDemos();
-      impl->LoadExpertBuffer(true);
-    }
-    // the first checkpoint before config.json: a directory with config.json is a run that
-    // --resume can open
-    SaveCheckpoint(*impl, run_dir);
-    impl->WriteProgress();  // the header alone: no epoch yet
-    WriteJsonFile(run_dir / "run.json", Json{{"run_id", impl->run_id},
-                                             {"commit", BuildCommit()},
-                                             {"command", command},
-                                             {"blas_core", nn::BlasCore()},
-                                             {"bf16_products", nn::Bf16ProductPath().text}});
-    WriteJsonFile(run_dir / "config.json", impl->config.ToJson());
+    impl->WriteFirstFiles(command);
     fs::remove(marker);
   } catch (...) {
     // a start that fails (bad demos, a full disk, another process) leaves no run behind: what it
@@ -450,7 +486,8 @@ std::string Trainer::RecordResume(const std::string& command) {
 void Trainer::Train(int stop_after, bool quiet) {
   Impl& t = *impl_;
   CheckRanks(t.run_dir, t.config.ranks, t.world);
-  const int last = stop_after > 0 ? std::min(t.config.epochs, t.epoch + stop_after) : t.config.epochs;
+  const int last =
+      stop_after > 0 ? std::min(t.config.epochs, t.epoch + stop_after) : t.config.epochs;
   ProgressLine progress("cycle", static_cast<long>(last - t.epoch) * t.config.cycles);
   const bool show = !quiet && t.rank == 0;
   RunAlgorithm1(t, last, t.Hooks(), show ? &progress : nullptr);

@@ -1,8 +1,8 @@
 // Trainer: Algorithm 1 end to end for every method (her, goalgail, cf-goalgail) over a run
 // directory: config.json (resolved), run.json (commit, command, BLAS core), demos/ (the
 // demonstrations used, Minari layout), progress.csv (one row per epoch), rewards/ (D samples of
-// every epoch in samples.csv.gz, per-step D along trajectories), checkpoint/ (written atomically every epoch; Resume continues
-// from it).
+// every epoch in samples.csv.gz, per-step D along trajectories), checkpoint/ (written atomically
+// every epoch; Resume continues from it).
 #pragma once
 
 #include <filesystem>

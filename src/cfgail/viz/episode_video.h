@@ -27,7 +27,7 @@ struct VideoOptions {
   std::filesystem::path frames;  // the folder of PNGs to write (frame_<n>.png), or empty
   int width = 480, height = 480;
   std::string camera = kDefaultCamera;
-  std::string title;  // the caption's first line, e.g. "FetchPush  cf-goalgail  epoch 50"
+  std::string title;   // the caption's first line, e.g. "FetchPush  cf-goalgail  epoch 50"
   bool force = false;  // replace an existing video, or an existing (empty) frames folder
 };
 
