@@ -8,10 +8,15 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <utility>
 
 #include "cfgail/env/goal_env.h"
 #include "cfgail/expert/policy.h"
+
+namespace cfgail::viz {
+class Renderer;
+}
 
 namespace cfgail::python {
 
@@ -29,10 +34,13 @@ auto Exclusively(const ObjectLock& lock, F&& f) {
 }
 
 // A task's env as Python holds it. Reset without a seed takes the next one: 0, 1, 2, ...
+// `renderer` draws its frames (made by the first render, again when the size or camera changes).
 struct PyEnv {
   std::unique_ptr<env::GoalEnv> env;
   uint64_t next_seed = 0;
   ObjectLock lock = std::make_shared<std::mutex>();  // shared with the experts that plan on it
+  std::shared_ptr<viz::Renderer> renderer;
+  std::string renderer_key;  // "<width>x<height> <camera>" of `renderer`
 };
 
 // policy.Act on an obs dict of obs_dim / goal_dim arrays -> action [action_dim], the GIL released

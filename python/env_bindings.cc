@@ -1,6 +1,6 @@
 // python: the Env class (Gymnasium GoalEnv semantics: reset -> (obs, info), step -> (obs, reward,
-// terminated, truncated, info), a vectorised compute_reward), env_names and split_seed. The GIL is
-// released while MuJoCo steps, and the env's lock held: threads sharing one env take turns.
+// terminated, truncated, info), a vectorised compute_reward, render), env_names and split_seed. The
+// GIL is released while MuJoCo steps, and the env's lock held: threads sharing one env take turns.
 #include <pybind11/stl.h>
 
 #include <cmath>
@@ -8,6 +8,8 @@
 #include <utility>
 
 #include "cfgail/core/rng.h"
+#include "cfgail/env/fetch_env.h"
+#include "cfgail/viz/renderer.h"
 #include "python/arrays.h"
 #include "python/bindings.h"
 
@@ -75,6 +77,22 @@ py::object ComputeReward(const PyEnv& e, const py::handle& achieved, const py::h
   return ToArray(std::move(reward), shape);
 }
 
+// the env's current state as Gymnasium-Robotics draws it: uint8 [height, width, 3]
+py::array_t<uint8_t> Render(PyEnv& e, int width, int height, const std::string& camera) {
+  auto* fetch = dynamic_cast<env::FetchEnv*>(e.env.get());
+  if (!fetch) throw py::value_error("render: " + e.env->Name() + " has no MuJoCo scene to draw");
+  viz::Frame frame = Exclusively(e.lock, [&] {
+    const std::string key = std::to_string(width) + "x" + std::to_string(height) + " " + camera;
+    if (!e.renderer || e.renderer_key != key) {
+      e.renderer.reset();  // its GL context before the next one's
+      e.renderer = std::make_shared<viz::Renderer>(*fetch, width, height, camera);
+      e.renderer_key = key;
+    }
+    return e.renderer->Render();
+  });
+  return ToArray(std::move(frame.rgb), {frame.height, frame.width, 3});
+}
+
 }  // namespace
 
 void BindEnv(py::module_& m) {
@@ -87,6 +105,11 @@ void BindEnv(py::module_& m) {
       .def("step", &Step, py::arg("action"),
            "Apply action [4] (clipped to [-1, 1]); returns (obs, reward, terminated, truncated, "
            "info) with info['is_success'] 1.0 or 0.0")
+      .def("render", &Render, py::arg("width") = 480, py::arg("height") = 480,
+           py::arg("camera") = viz::kDefaultCamera,
+           "The current state drawn offscreen (headless EGL) as Gymnasium-Robotics draws it, "
+           "its goal a red sphere: uint8 array [height, width, 3]; width and height even, "
+           "16..4096; camera 'default' (Gymnasium-Robotics' view) or a camera of the model")
       .def("compute_reward", &ComputeReward, py::arg("achieved_goal"), py::arg("desired_goal"),
            py::arg("info") = py::none(), "Sparse reward of goal pairs [..., 3] -> [...]: 0 or -1")
       .def_property_readonly("name", [](const PyEnv& e) { return e.env->Name(); })

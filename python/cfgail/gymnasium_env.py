@@ -2,8 +2,9 @@
 installed: gymnasium.make("cfgail/FetchPush-v0") (and FetchReach, FetchPickAndPlace, FetchSlide)
 gives a gymnasium.Env with real gymnasium.spaces (a Dict of float64 Box observations, a float32
 Box [-1, 1]^4 action), the GoalEnv API (compute_reward, compute_terminated, compute_truncated)
-and Gymnasium's TimeLimit at the task's 50 steps, so that its wrappers, env checker and vector
-envs take it as they take Gymnasium-Robotics' own.
+Gymnasium's TimeLimit at the task's 50 steps and render_mode="rgb_array" (offscreen, headless
+EGL), so that its wrappers, env checker and vector envs take it as they take
+Gymnasium-Robotics' own.
 """
 import gymnasium
 import numpy as np
@@ -17,11 +18,19 @@ TASKS = ("FetchReach", "FetchPush", "FetchPickAndPlace", "FetchSlide")
 class FetchEnv(gymnasium.Env):
     """One cfgail Fetch task behind gymnasium.Env. reset(seed=S) resets the task from S;
     reset() without a seed draws the task's seed from the env's np_random, so that a seeded
-    env gives the same episodes again. No render modes yet (cfgail render draws videos)."""
+    env gives the same episodes again. render_mode="rgb_array": render() returns the current
+    state as uint8 [height, width, 3], drawn as Gymnasium-Robotics draws it (its camera, the
+    goal a red sphere; 480 x 480 as there by default)."""
 
-    metadata = {"render_modes": []}
+    # a Fetch step is 20 MuJoCo steps of 2 ms: 25 steps a second, as Gymnasium-Robotics says
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 25}
 
-    def __init__(self, task):
+    def __init__(self, task, render_mode=None, width=480, height=480):
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode {render_mode!r}: expected None or one of "
+                             f"{self.metadata['render_modes']}")
+        self.render_mode = render_mode
+        self._size = (width, height)
         self._env = make(task)
         box = lambda n: spaces.Box(-np.inf, np.inf, (n,), np.float64)
         self.observation_space = spaces.Dict({
@@ -38,6 +47,13 @@ class FetchEnv(gymnasium.Env):
 
     def step(self, action):
         return self._env.step(np.asarray(action, dtype=np.float64))
+
+    def render(self):
+        if self.render_mode is None:
+            gymnasium.logger.warn("render() without a render_mode: make the env with "
+                                  "render_mode=\"rgb_array\"")
+            return None
+        return self._env.render(*self._size)
 
     def compute_reward(self, achieved_goal, desired_goal, info):
         return self._env.compute_reward(achieved_goal, desired_goal, info)

@@ -6,6 +6,7 @@
 - Gymnasium: `gymnasium.make("cfgail/<task>-v0")` for the four tasks gives real gymnasium.spaces,
   passes Gymnasium's env checker, truncates at 50 steps, computes what cfgail.make's env computes
   for the same seed and actions, and works under the standard wrappers and a sync vector env;
+  render_mode="rgb_array" draws frames of the current state, several envs in turn;
 - Minari's DataCollector around `cfgail/FetchReach-v0` records a dataset that `cfgail inspect`
   reads and `cfgail train --demos` trains on.
 
@@ -152,6 +153,40 @@ class GymnasiumTest(unittest.TestCase):
         a.reset(seed=3)
         b.reset(seed=3)
         np.testing.assert_array_equal(a.reset()[0]["desired_goal"], b.reset()[0]["desired_goal"])
+
+    def test_rgb_array_frames_show_the_state(self):
+        import gymnasium
+        from gymnasium.utils.env_checker import check_env
+
+        env = gymnasium.make("cfgail/FetchPush-v0", render_mode="rgb_array", width=96, height=64)
+        check_env(env.unwrapped)  # its render check included
+        env.reset(seed=0)
+        first = env.render()
+        self.assertEqual((first.shape, first.dtype), ((64, 96, 3), np.uint8))
+        self.assertGreater(first.std(), 10.0)  # a scene, not a blank frame
+        np.testing.assert_array_equal(env.render(), first)  # the same state, the same frame
+        # the goal's red sphere is drawn: another seed's goal moves red pixels
+        other = gymnasium.make("cfgail/FetchPush-v0", render_mode="rgb_array", width=96, height=64)
+        other.reset(seed=1)
+        red = lambda f: (f[..., 0] > 150) & (f[..., 1] < 80) & (f[..., 2] < 80)
+        self.assertGreater(red(first).sum(), 0)
+        self.assertTrue((red(first) != red(other.render())).any())
+        # two envs' renderers in turn: each frame is its own env's
+        np.testing.assert_array_equal(env.render(), first)
+        for _ in range(10):
+            env.step(np.array([1.0, 0.0, 0.0, 0.0], np.float32))
+        self.assertGreater(np.abs(env.render().astype(int) - first).sum(), 0)
+        # a sync vector env renders every sub-env
+        vector = gymnasium.make_vec("cfgail/FetchReach-v0", num_envs=2, vectorization_mode="sync",
+                                    render_mode="rgb_array", width=32, height=32)
+        vector.reset(seed=2)
+        frames = vector.render()
+        self.assertEqual([f.shape for f in frames], [(32, 32, 3)] * 2)
+        # a mode it does not draw is refused (gymnasium.make itself turns "human" into its
+        # HumanRendering wrapper around rgb_array)
+        from cfgail.gymnasium_env import FetchEnv
+        with self.assertRaisesRegex(ValueError, "render_mode 'ansi'"):
+            FetchEnv("FetchReach", render_mode="ansi")
 
 
 if __name__ == "__main__":

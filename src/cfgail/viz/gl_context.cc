@@ -4,6 +4,8 @@
 #include <EGL/eglext.h>
 
 #include <cstdio>
+#include <map>
+#include <mutex>
 
 #include "cfgail/core/error.h"
 
@@ -16,6 +18,23 @@ Error EglError(const std::string& step) {
   std::snprintf(code, sizeof(code), "0x%04x", static_cast<unsigned>(eglGetError()));
   return Error("offscreen rendering: " + step + " failed (EGL error " + code +
                "); a headless EGL needs Mesa's libegl-mesa0 and libgl1-mesa-dri or a GPU driver");
+}
+
+// The contexts alive on each display: EGL's displays are shared by the process and
+// eglTerminate ends every context on one, so the last context to go terminates it.
+std::mutex displays_lock;
+std::map<EGLDisplay, int> contexts_of_display;
+
+void HoldDisplay(EGLDisplay display) {
+  std::lock_guard<std::mutex> hold(displays_lock);
+  ++contexts_of_display[display];
+}
+
+void ReleaseDisplay(EGLDisplay display) {
+  std::lock_guard<std::mutex> hold(displays_lock);
+  if (--contexts_of_display[display] > 0) return;
+  contexts_of_display.erase(display);
+  eglTerminate(display);
 }
 
 // An initialised display: Mesa surfaceless, else the first device, else the default display.
@@ -58,46 +77,40 @@ EGLDisplay OpenDisplay(std::string& platform) {
 GlContext::GlContext() {
   std::string platform;
   EGLDisplay display = OpenDisplay(platform);
+  HoldDisplay(display);
   display_ = display;
   // an RGBA8 + depth + stencil desktop-OpenGL config (of pbuffers: no window exists); MuJoCo
   // renders into its own framebuffer
-  const EGLint attributes[] = {EGL_SURFACE_TYPE,
-                               EGL_PBUFFER_BIT,
-                               EGL_RED_SIZE,
-                               8,
-                               EGL_GREEN_SIZE,
-                               8,
-                               EGL_BLUE_SIZE,
-                               8,
-                               EGL_ALPHA_SIZE,
-                               8,
-                               EGL_DEPTH_SIZE,
-                               24,
-                               EGL_STENCIL_SIZE,
-                               8,
-                               EGL_RENDERABLE_TYPE,
-                               EGL_OPENGL_BIT,
-                               EGL_NONE};
+  // one attribute and its value per line
+  // clang-format off
+  const EGLint attributes[] = {
+      EGL_SURFACE_TYPE, EGL_PBUFFER_BIT,
+      EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_ALPHA_SIZE, 8,
+      EGL_DEPTH_SIZE, 24,
+      EGL_STENCIL_SIZE, 8,
+      EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
+      EGL_NONE};
+  // clang-format on
   EGLConfig config;
   EGLint count = 0;
   if (!eglChooseConfig(display, attributes, &config, 1, &count) || count < 1) {
-    eglTerminate(display);
+    ReleaseDisplay(display);
     throw EglError("eglChooseConfig (pbuffer, RGBA8, depth 24, stencil 8, OpenGL)");
   }
   if (!eglBindAPI(EGL_OPENGL_API)) {
-    eglTerminate(display);
+    ReleaseDisplay(display);
     throw EglError("eglBindAPI(OpenGL)");
   }
   EGLContext context = eglCreateContext(display, config, EGL_NO_CONTEXT, nullptr);
   if (context == EGL_NO_CONTEXT) {
-    eglTerminate(display);
+    ReleaseDisplay(display);
     throw EglError("eglCreateContext");
   }
   context_ = context;
   // no surface: MuJoCo draws into its offscreen framebuffer object
   if (!eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) {
     eglDestroyContext(display, context);
-    eglTerminate(display);
+    ReleaseDisplay(display);
     throw EglError("eglMakeCurrent");
   }
   const char* vendor = eglQueryString(display, EGL_VENDOR);
@@ -105,9 +118,18 @@ GlContext::GlContext() {
 }
 
 GlContext::~GlContext() {
-  eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+  if (eglGetCurrentContext() == context_) {
+    eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+  }
   eglDestroyContext(display_, context_);
-  eglTerminate(display_);
+  ReleaseDisplay(display_);
+}
+
+void GlContext::MakeCurrent() {
+  if (eglGetCurrentContext() == context_) return;
+  if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_)) {
+    throw EglError("eglMakeCurrent");
+  }
 }
 
 }  // namespace cfgail::viz

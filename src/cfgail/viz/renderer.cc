@@ -59,7 +59,13 @@ struct Renderer::Impl {
     mjr_defaultContext(&context);
   }
   ~Impl() {
-    mjr_freeContext(&context);
+    // the render context's GL objects are this context's; where EGL refuses, freeing them would
+    // fail as well, and a destructor cannot report it: they go with the context
+    try {
+      gl.MakeCurrent();
+      mjr_freeContext(&context);
+    } catch (const Error&) {
+    }
     mjv_freeScene(&scene);
   }
 };
@@ -108,6 +114,7 @@ const std::string& Renderer::Backend() const { return impl_->gl.Description(); }
 
 Frame Renderer::Render(const Caption& caption) {
   Impl& r = *impl_;
+  r.gl.MakeCurrent();  // another renderer's context may be current
   // the scene of the env's state, the target site moved to the goal (GR's _render_callback)
   mjv_updateScene(r.model.get(), r.env.Data(), &r.option, nullptr, &r.camera, mjCAT_ALL, &r.scene);
   const std::vector<double>& goal = r.env.Goal();
