@@ -1,11 +1,12 @@
 // python: load_policy(run_dir), a trained run's checkpointed deterministic policy (what `cfgail
-// eval` runs), with act(obs) -> action [4], the GIL released during inference and the policy's
-// lock held (its action cache is not safe to share between threads). The run is opened
-// as `cfgail eval` opens it (train::Trainer::Open): its lock is held while the policy lives.
+// eval` runs), loaded on its own (train::SavedPolicy: no replay buffers or demos), with act(obs)
+// -> action [4] (the GIL released during inference and the policy's lock held: its action cache
+// is not safe to share between threads), state_dict() of numpy arrays and the run's config. The
+// run's lock is held, shared, while the policy lives.
 #include <pybind11/stl.h>
 
 #include "cfgail/env/goal_env.h"
-#include "cfgail/train/trainer.h"
+#include "cfgail/train/saved_policy.h"
 #include "python/arrays.h"
 #include "python/bindings.h"
 
@@ -13,7 +14,7 @@ namespace cfgail::python {
 namespace {
 
 struct PyPolicy {
-  std::unique_ptr<train::Trainer> run;
+  std::unique_ptr<train::SavedPolicy> run;
   int obs_dim = 0, goal_dim = 0;
   ObjectLock lock = std::make_shared<std::mutex>();
 };
@@ -22,12 +23,27 @@ PyPolicy Load(const std::string& run_dir) {
   PyPolicy p;
   {
     py::gil_scoped_release free;
-    p.run = train::Trainer::Open(run_dir, LockMode::kRead);
+    p.run = train::SavedPolicy::Load(run_dir);
   }
   const std::unique_ptr<env::GoalEnv> env = env::MakeEnv(p.run->Config().env);
   p.obs_dim = env->ObsDim();
   p.goal_dim = env->GoalDim();
   return p;
+}
+
+// name -> numpy array (float32, or float64 for the normalisers' statistics), a copy
+py::dict StateDict(PyPolicy& p) {
+  const std::vector<train::NamedArray> arrays = Exclusively(p.lock, [&] { return p.run->State(); });
+  py::dict out;
+  for (const train::NamedArray& a : arrays) {
+    const std::vector<py::ssize_t> shape(a.shape.begin(), a.shape.end());
+    if (a.float64) {
+      out[py::str(a.name)] = ToArray(std::vector<double>(a.values), shape);
+    } else {
+      out[py::str(a.name)] = ToArray(std::vector<float>(a.values.begin(), a.values.end()), shape);
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -43,12 +59,25 @@ void BindPolicy(py::module_& m) {
       .def(
           "reset", [](PyPolicy& p) { Exclusively(p.lock, [&] { p.run->Policy().Reset(); }); },
           "Call at the start of each episode")
+      .def("state_dict", &StateDict,
+           "What act computes with, as numpy arrays by name: 'obs_norm.mean', 'obs_norm.std', "
+           "'goal_norm.mean', 'goal_norm.std' (float64; normalise(x) = clip((clip(x, +-clip_raw) "
+           "- mean) / max(std, eps), +-clip_range) with config['normaliser']), the actor "
+           "'actor.<i>.weight' / 'actor.<i>.bias' (torch.nn.Sequential names: Linear layers, "
+           "ReLU between, Tanh last; input (s, g) normalised), and for cf-goalgail e_m "
+           "'scm.m_encoder.<i>.*' (its output's first m_dim values on (s, g, mu_u*)) and "
+           "'scm.mu_u_star', the actor's input then (s, g, m) or m (config['policy_input'])")
+      .def_property_readonly(
+          "config",
+          [](const PyPolicy& p) {
+            return py::module_::import("json").attr("loads")(p.run->Config().ToJson().dump());
+          })
       .def_property_readonly("env", [](const PyPolicy& p) { return p.run->Config().env; })
       .def_property_readonly(
           "method", [](const PyPolicy& p) { return train::MethodName(p.run->Config().method); })
-      .def_property_readonly("epoch", [](const PyPolicy& p) { return p.run->EpochsDone(); });
+      .def_property_readonly("epoch", [](const PyPolicy& p) { return p.run->Epoch(); });
   m.def("load_policy", &Load, py::arg("run_dir"),
-        "Load the checkpointed policy of a run directory (as `cfgail eval` does)");
+        "Load the checkpointed policy of a run directory (the one `cfgail eval` runs)");
 }
 
 }  // namespace cfgail::python

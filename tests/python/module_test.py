@@ -194,6 +194,58 @@ class ModuleTest(unittest.TestCase):
         with self.assertRaisesRegex(ValueError, "not a cfgail run"):
             cfgail.load_policy(self.tmp)
 
+    def test_state_dict_computes_what_act_computes(self):
+        # a numpy forward of state_dict() gives act()'s actions: goalgail's pi(s, g), and
+        # cf-goalgail's pi(s, g, m) and pi(m) with m = e_m(s, g, mu_u*)
+        def normalise(x, mean, std, c):
+            x = np.clip(x, -c["clip_raw"], c["clip_raw"])
+            return np.clip((x - mean) / np.maximum(std, c["eps"]), -c["clip_range"], c["clip_range"])
+
+        def mlp(x, state, prefix):
+            layers = sorted({int(k[len(prefix):].split(".")[0]) for k in state if k.startswith(prefix)})
+            for i, layer in enumerate(layers):
+                x = x @ state[f"{prefix}{layer}.weight"].T + state[f"{prefix}{layer}.bias"]
+                x = np.maximum(x, 0) if i + 1 < len(layers) else x
+            return x
+
+        def numpy_act(policy, obs):
+            state, c = policy.state_dict(), policy.config
+            s = normalise(obs["observation"], state["obs_norm.mean"], state["obs_norm.std"],
+                          c["normaliser"])
+            g = normalise(obs["desired_goal"], state["goal_norm.mean"], state["goal_norm.std"],
+                          c["normaliser"])
+            x = np.concatenate([s, g]).astype(np.float32)
+            if policy.method == "cf-goalgail":
+                m_dim = c["scm"]["m_dim"]
+                m = mlp(np.concatenate([x, state["scm.mu_u_star"]]), state, "scm.m_encoder.")[:m_dim]
+                x = m if c["policy_input"] == "motivator" else np.concatenate([x, m])
+            return np.tanh(mlp(x, state, "actor."))
+
+        small = ["--epochs", "1", "--seed", "4", "--quiet", "--set", "cycles=2",
+                 "--set", "updates_per_cycle=2", "--set", "batch_size=16", "--set", "test_episodes=1",
+                 "--set", "num_demos=2", "--set", "reward_samples=8", "--set",
+                 "scm.pretrain_iterations=5", "--demos", self.demos["FetchPush"]["dir"]]
+        runs = [self.run_dir]
+        for name, extra in (("cf_sgm", []), ("cf_m", ["--set", "policy_input=motivator"])):
+            runs.append(os.path.join(self.tmp, name))
+            run_cli("train", "--env", "FetchPush", "--method", "cf-goalgail", "--run", runs[-1],
+                    *small, *extra)
+        for run in runs:
+            policy = cfgail.load_policy(run)
+            state = policy.state_dict()
+            self.assertEqual(state["actor.0.weight"].dtype, np.float32)
+            self.assertEqual(state["obs_norm.mean"].dtype, np.float64)
+            env = cfgail.make(policy.env)
+            obs, _ = env.reset(seed=9)
+            for t in range(5):
+                np.testing.assert_allclose(numpy_act(policy, obs), policy.act(obs), rtol=1e-4,
+                                           atol=1e-5, err_msg=f"{run} t={t}")
+                obs, *_ = env.step(policy.act(obs))
+            # a copy: changing it changes nothing of the policy
+            state["actor.0.weight"][:] = 0
+            self.assertTrue(policy.state_dict()["actor.0.weight"].any())
+            del policy
+
     def test_policy_of_a_run_on_read_only_storage(self):
         # a read-only bind mount of a copy of the run (root only), without its .lock file too
         copy, mounted = os.path.join(self.tmp, "ro_copy"), os.path.join(self.tmp, "ro_mounted")

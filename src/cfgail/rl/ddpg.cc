@@ -189,6 +189,10 @@ std::vector<torch::Tensor> Ddpg::Parameters() const {
   return all;
 }
 
+torch::OrderedDict<std::string, torch::Tensor> Ddpg::ActorParameters() const {
+  return impl_->actor->named_parameters();
+}
+
 namespace {
 
 // the networks of a checkpoint, by archive key

@@ -120,6 +120,9 @@ class Ddpg {
   torch::nn::Sequential CriticTarget() const;
   // every parameter of the four networks, in a fixed order
   std::vector<torch::Tensor> Parameters() const;
+  // the actor's parameters by their torch::nn::Sequential names ("0.weight", "0.bias", "2.weight",
+  // ...: Linear layers with ReLU between them and Tanh last)
+  torch::OrderedDict<std::string, torch::Tensor> ActorParameters() const;
 
   // the networks, targets and optimisers (defined in ddpg.cc)
   struct Impl;

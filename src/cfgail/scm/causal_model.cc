@@ -202,6 +202,14 @@ void CausalModel::AddToInferenceNoise(const torch::Tensor& e_u) {
 // [u_dim] float32
 torch::Tensor CausalModel::InferenceNoise() const { return impl_->mu_u_star.to(torch::kFloat32); }
 
+torch::OrderedDict<std::string, torch::Tensor> CausalModel::MotivatorEncoderParameters() const {
+  torch::OrderedDict<std::string, torch::Tensor> encoder;
+  for (const auto& item : impl_->m_vae->named_parameters()) {
+    if (item.key().rfind("encoder.", 0) == 0) encoder.insert(item.key().substr(8), item.value());
+  }
+  return encoder;
+}
+
 std::vector<torch::Tensor> CausalModel::State() const {
   std::vector<torch::Tensor> all = impl_->u_vae->parameters();
   for (const torch::Tensor& p : impl_->m_vae->parameters()) all.push_back(p);

@@ -109,6 +109,9 @@ class CausalModel {
   // UpdateInferenceNoise (section 4.3). s, g, a as in Update.
   void UpdateInferenceNoise(const torch::Tensor& s, const torch::Tensor& g, const torch::Tensor& a);
   torch::Tensor InferenceNoise() const;  // [u_dim]
+  // the m-VAE encoder's parameters by their Sequential names ("0.weight", ...: Linear layers with
+  // ReLU between them; its output [2 * m_dim] is (mu, logvar), e_m its mu)
+  torch::OrderedDict<std::string, torch::Tensor> MotivatorEncoderParameters() const;
 
   void Save(const std::string& path) const;
   void Load(const std::string& path);

@@ -48,6 +48,20 @@ Agent::~Agent() = default;
 
 expert::Policy& Agent::Policy() { return *impl_; }
 
+std::vector<NamedArray> Agent::PolicyState() const {
+  std::vector<NamedArray> arrays;
+  for (const auto& [name, tensor] : impl_->learner->PolicyTensors()) {
+    NamedArray a;
+    a.name = name;
+    a.shape = tensor.sizes().vec();
+    a.float64 = tensor.scalar_type() == torch::kFloat64;
+    const torch::Tensor values = tensor.to(torch::kFloat64).contiguous();
+    a.values.assign(values.data_ptr<double>(), values.data_ptr<double>() + values.numel());
+    arrays.push_back(std::move(a));
+  }
+  return arrays;
+}
+
 void Agent::UpdateNormalisers(const data::Episode& episode, Rng& rng) {
   impl_->learner->UpdateNormalisers(episode, rng);
 }

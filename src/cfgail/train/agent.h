@@ -54,6 +54,15 @@ struct CounterfactualQuality {
   bool abducted = false;  // cf differs from plain (the method has an SCM)
 };
 
+// One named array of the policy's state (Agent::PolicyState): its shape and its values row-major,
+// held exactly in double (float32 arrays say float64 = false).
+struct NamedArray {
+  std::string name;
+  std::vector<int64_t> shape;
+  std::vector<double> values;
+  bool float64 = false;
+};
+
 class Learner;
 
 class Agent {
@@ -97,6 +106,10 @@ class Agent {
   // Counterfactual quality on `rows` expert rows against the task's scripted expert, whose true
   // action for (s, g') is expert::ExpertAction; distances over expert::ComparedActionDims.
   CounterfactualQuality MeasureCounterfactuals(rl::ReplayBuffer& expert, int rows, Rng& rng);
+
+  // What the deterministic policy computes with, by name (Learner::PolicyTensors): the
+  // normalisers' statistics, the actor's parameters, and for cf-goalgail e_m's and mu_u*.
+  std::vector<NamedArray> PolicyState() const;
 
   // Every learnable state (networks, optimisers, normalisers) to/from files in `dir`.
   void Save(const std::filesystem::path& dir) const;

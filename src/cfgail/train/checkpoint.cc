@@ -55,9 +55,10 @@ fs::path PartOf(const fs::path& checkpoint, int rank) {
   return rank == 0 ? checkpoint : checkpoint / PartName(rank);
 }
 
-// every file of rank `rank`'s part that state.json names has its hash; a state.json naming none
-// is damaged, not unchecked
-void CheckFileHashes(const Json& state, const fs::path& dir, int rank, const std::string& where) {
+// every file of rank `rank`'s part that state.json names has its hash (without `buffers`, all
+// but the replay buffers); a state.json naming none is damaged, not unchecked
+void CheckFileHashes(const Json& state, const fs::path& dir, int rank, const std::string& where,
+                     bool buffers = true) {
   if (!state.contains("files") || !state["files"].is_object() || state["files"].empty()) {
     throw Error(where +
                 ": names no file hashes ('files'): expected the SHA-256 of every "
@@ -68,7 +69,8 @@ void CheckFileHashes(const Json& state, const fs::path& dir, int rank, const std
   for (const auto& [name, hash] : files.items()) {
     const bool in_part =
         rank == 0 ? name.find('/') == std::string::npos : name.rfind(prefix, 0) == 0;
-    if (!in_part) continue;
+    const bool buffer = name == "buffer.bin" || name == "expert_buffer.bin";
+    if (!in_part || (buffer && !buffers)) continue;
     const fs::path file = dir / name;
     if (!hash.is_string() || Sha256HexOfFile(file) != hash.get<std::string>()) {
       throw Error(file.string() + ": damaged (its SHA-256 differs from the one in " + where + ")");
@@ -247,6 +249,20 @@ void LoadCheckpoint(RunState& run, const fs::path& run_dir, int ranks) {
                 std::to_string(run.rows.size()) + " progress rows and " +
                 std::to_string(run.config.epochs) + " configured epochs");
   }
+}
+
+int LoadAgent(Agent& agent, const fs::path& run_dir, const std::string& run_id) {
+  const fs::path dir = run_dir / "checkpoint";
+  const std::string where = (dir / "state.json").string();
+  const Json state = ReadJsonFile(dir / "state.json");
+  const std::string written_for = state.value("run_id", "");
+  if (written_for != run_id) {
+    throw Error(where + ": the checkpoint of another run (run id '" + written_for +
+                "', this run's run.json says '" + run_id + "')");
+  }
+  CheckFileHashes(state, dir, 0, where, /*buffers=*/false);
+  agent.Load(dir);
+  return JsonGet<int>(state, "epoch", where);
 }
 
 }  // namespace cfgail::train

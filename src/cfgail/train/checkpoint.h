@@ -26,4 +26,10 @@ void SaveCheckpoint(const RunState& run, const std::filesystem::path& run_dir);
 // `ranks`: the number of ranks whose checkpoint it must be (SizeOf(run.world) to train on).
 void LoadCheckpoint(RunState& run, const std::filesystem::path& run_dir, int ranks);
 
+// Loads rank 0's networks and normalisers of run_dir/checkpoint into `agent` (built from the
+// run's config), each file checked against its hash, and returns the checkpoint's epoch; the
+// replay buffers, counters and RNG states are not read. Throws Error like LoadCheckpoint, and for
+// a checkpoint whose run id is not `run_id` (run.json's).
+int LoadAgent(Agent& agent, const std::filesystem::path& run_dir, const std::string& run_id);
+
 }  // namespace cfgail::train

@@ -222,6 +222,21 @@ scm::Counterfactuals Learner::Counterfactuals(const Rows& source, Rng& rng) {
 
 torch::Tensor Learner::CounterfactualRows(const Rows&, const Rows&, Rng&) { return {}; }
 
+std::vector<std::pair<std::string, torch::Tensor>> Learner::PolicyTensors() const {
+  const auto stats = [](const std::vector<double>& v) {
+    return torch::tensor(v, torch::dtype(torch::kFloat64));
+  };
+  std::vector<std::pair<std::string, torch::Tensor>> named = {
+      {"obs_norm.mean", stats(obs_norm_.Mean())},
+      {"obs_norm.std", stats(obs_norm_.Std())},
+      {"goal_norm.mean", stats(goal_norm_.Mean())},
+      {"goal_norm.std", stats(goal_norm_.Std())}};
+  for (const auto& p : ddpg_.ActorParameters()) {
+    named.emplace_back("actor." + p.key(), p.value().detach().clone());
+  }
+  return named;
+}
+
 void Learner::Save(const std::filesystem::path& dir) const {
   WriteJsonFile(dir / "normalisers.json",
                 Json{{"obs", obs_norm_.State()}, {"goal", goal_norm_.State()}});
@@ -337,6 +352,15 @@ CfGoalGail::CfGoalGail(const TrainConfig& config, AgentDims dims, rl::RewardFn e
                        Collective* world)
     : GoalGail(config, dims, std::move(env_reward), MotivatorActorInDim(config, dims), world),
       scm_(dims.obs, dims.goal, dims.action, config.scm, world) {}
+
+std::vector<std::pair<std::string, torch::Tensor>> CfGoalGail::PolicyTensors() const {
+  std::vector<std::pair<std::string, torch::Tensor>> named = Learner::PolicyTensors();
+  for (const auto& p : scm_.MotivatorEncoderParameters()) {
+    named.emplace_back("scm.m_encoder." + p.key(), p.value().detach().clone());
+  }
+  named.emplace_back("scm.mu_u_star", scm_.InferenceNoise());
+  return named;
+}
 
 torch::Tensor CfGoalGail::WithMotivator(const torch::Tensor& s, const torch::Tensor& g,
                                         const torch::Tensor& m) const {

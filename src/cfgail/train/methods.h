@@ -88,6 +88,11 @@ class Learner {
   // D, or null for her.
   virtual gail::Discriminator* Discriminator() { return nullptr; }
 
+  // What the deterministic policy computes with, by name: the normalisers' statistics
+  // "obs_norm.mean", "obs_norm.std", "goal_norm.mean", "goal_norm.std" [dim] (float64) and the
+  // actor's "actor.<Sequential name>" (float32 copies).
+  virtual std::vector<std::pair<std::string, torch::Tensor>> PolicyTensors() const;
+
   // Networks, optimisers and normalisers to/from files in `dir`.
   virtual void Save(const std::filesystem::path& dir) const;
   virtual void Load(const std::filesystem::path& dir);
@@ -161,6 +166,8 @@ class CfGoalGail : public GoalGail {
   scm::Counterfactuals Counterfactuals(const Rows& source, Rng& rng) override;
   torch::Tensor CounterfactualRows(const Rows& policy, const Rows& expert, Rng& rng) override;
 
+  // and e_m's "scm.m_encoder.<Sequential name>" and mu_u* "scm.mu_u_star" [u_dim] (float32)
+  std::vector<std::pair<std::string, torch::Tensor>> PolicyTensors() const override;
   void Save(const std::filesystem::path& dir) const override;
   void Load(const std::filesystem::path& dir) override;
   std::vector<torch::Tensor> StateTensors() const override;

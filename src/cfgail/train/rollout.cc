@@ -68,6 +68,16 @@ Demos RecordDemos(env::GoalEnv& env, int count, uint64_t seed,
   return demos;
 }
 
+rl::RewardFn EnvReward(const env::GoalEnv& env) {
+  const env::GoalEnv* e = &env;
+  return [e](const float* achieved, const float* goal, int n, float* out) {
+    const int gd = e->GoalDim();
+    std::vector<double> a(achieved, achieved + n * gd), g(goal, goal + n * gd), r(n);
+    e->ComputeReward(a.data(), g.data(), n, r.data());
+    for (int i = 0; i < n; ++i) out[i] = static_cast<float>(r[i]);
+  };
+}
+
 void StoreEpisode(const data::Episode& episode, rl::ReplayBuffer& buffer) {
   const int steps = episode.Steps();
   auto to_float = [](const std::vector<double>& v, size_t count) {

@@ -34,6 +34,9 @@ struct Demos {
 Demos RecordDemos(env::GoalEnv& env, int count, uint64_t seed,
                   const std::function<void(int done, const data::Episode&)>& on_episode = {});
 
+// HER's reward for relabelled goals: the environment's own ComputeReward (`env` outlives it).
+rl::RewardFn EnvReward(const env::GoalEnv& env);
+
 // Stores one recorded episode in a replay buffer (float32 rows).
 void StoreEpisode(const data::Episode& episode, rl::ReplayBuffer& buffer);
 

@@ -31,6 +31,16 @@ void WriteCsv(const std::filesystem::path& path, const std::vector<std::string>&
   WriteFileAtomic(path, out.str());
 }
 
+std::string ReadRunId(const std::filesystem::path& path) {
+  namespace fs = std::filesystem;
+  if (!fs::exists(path)) return "";
+  const Json run = ReadJsonFile(path);
+  if (!run.is_object()) throw Error(path.string() + ": expected a JSON object");
+  const Json id = run.value("run_id", Json(""));
+  if (!id.is_string()) throw Error(path.string() + ": 'run_id' must be a string");
+  return id.get<std::string>();
+}
+
 namespace {
 
 // the epoch of row `n` of samples.csv.gz, "<epoch>,<source>,<d>" with epoch >= 1, a known source

@@ -13,6 +13,10 @@
 
 namespace cfgail::train {
 
+// The run id of run.json ("" for runs from before ids, or without run.json); Error for a run.json
+// that is not a JSON object or whose run_id is not a string.
+std::string ReadRunId(const std::filesystem::path& path);
+
 // Writes `rows` (one metrics map per epoch) as CSV with `columns` in order; a missing value is
 // an empty cell. Atomic.
 void WriteCsv(const std::filesystem::path& path, const std::vector<std::string>& columns,

@@ -92,17 +92,6 @@ std::string NewRunId() {
   return text;
 }
 
-// the run id of run.json ("" for runs from before ids, or without run.json); a run.json that is
-// not a JSON object is an error
-std::string ReadRunId(const fs::path& path) {
-  if (!fs::exists(path)) return "";
-  const Json run = ReadJsonFile(path);
-  if (!run.is_object()) throw Error(path.string() + ": expected a JSON object");
-  const Json id = run.value("run_id", Json(""));
-  if (!id.is_string()) throw Error(path.string() + ": 'run_id' must be a string");
-  return id.get<std::string>();
-}
-
 }  // namespace
 
 const std::vector<std::string>& ProgressColumns() {
@@ -155,15 +144,7 @@ RunState::RunState(const TrainConfig& c, Collective* world_in)
   torch::manual_seed(SplitSeed(rank_seed, kTorchSeed));
   env = env::MakeEnv(config.env);
   const AgentDims dims{env->ObsDim(), env->GoalDim(), env->ActionDim()};
-  const env::GoalEnv* env_ptr = env.get();
-  // HER's reward for relabelled goals: the environment's own ComputeReward
-  rl::RewardFn reward = [env_ptr](const float* achieved, const float* goal, int n, float* out) {
-    const int gd = env_ptr->GoalDim();
-    std::vector<double> a(achieved, achieved + n * gd), g(goal, goal + n * gd), r(n);
-    env_ptr->ComputeReward(a.data(), g.data(), n, r.data());
-    for (int i = 0; i < n; ++i) out[i] = static_cast<float>(r[i]);
-  };
-  agent = std::make_unique<Agent>(config, dims, reward, world);
+  agent = std::make_unique<Agent>(config, dims, EnvReward(*env), world);
   buffer = std::make_unique<rl::ReplayBuffer>(dims.obs, dims.goal, dims.action,
                                               env->MaxEpisodeSteps(), config.buffer_episodes,
                                               SplitSeed(rank_seed, kPolicyBuffer));
