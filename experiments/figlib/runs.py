@@ -27,9 +27,12 @@ def find_runs(root, skip):
 
 @functools.lru_cache(maxsize=None)
 def read_config(run):
-    """The run's config.json; read once per run."""
+    """The run's config.json without its format_version (the file's, not a config key); read once
+    per run."""
     with open(os.path.join(run, "config.json")) as f:
-        return json.load(f)
+        config = json.load(f)
+    config.pop("format_version", None)
+    return config
 
 
 # config keys that cfgail gained after runs were committed, with the value the older runs,

@@ -179,6 +179,23 @@ TEST(TrainConfigTest, TopLevelCounterfactualKeysAreTheScms) {
       "'cf_sigma' and 'scm.cf_sigma' both given");
 }
 
+// config.json carries its format: a version-0 file (top-level cf_*) migrates, version 1 has no
+// top-level cf_*, and a newer version is refused by name
+TEST(TrainConfigTest, ConfigFilesCarryTheirFormat) {
+  TrainConfig c;
+  c.scm.cf_sigma = 0.2;
+  const Json file = c.ToFileJson();
+  EXPECT_EQ(file["format_version"], 1);
+  EXPECT_EQ(TrainConfig::FromJson(file).ToJson(), c.ToJson());
+  Json v1 = file;
+  v1["cf_sigma"] = 0.3;
+  ExpectErrorMentions([&v1] { TrainConfig::FromJson(v1); }, "unknown key 'cf_sigma'");
+  Json newer = file;
+  newer["format_version"] = 2;
+  ExpectErrorMentions([&newer] { TrainConfig::FromJson(newer); },
+                      "config.json format 2 is newer than this cfgail reads (1)");
+}
+
 // every member of every config struct is in its Fields list (so saved, read, checked and listed)
 TEST(TrainConfigTest, EveryMemberIsAField) {
   EXPECT_EQ(CountMembers<TrainConfig>(), CountFields<TrainConfig>());

@@ -221,6 +221,50 @@ TEST(ResumeBlasCoreTest, AnotherCoreIsWarnedOfOnce) {
   EXPECT_EQ(Trainer::Resume(dir)->RecordResume("old run"), "");
 }
 
+// A run written before file formats had versions (config.json with top-level cf_sigma, run.json
+// without run id and core, state.json without scm_pretrained and run id) resumes and is then
+// written at the current formats.
+TEST(ResumeFormatTest, ARunOfFormatZeroResumes) {
+  const fs::path dir = FreshDir("format_zero");
+  Trainer::Create(TinyConfig("cf-goalgail"), dir)->Train(1, true);
+  Json config = ReadJsonFile(dir / "config.json");
+  EXPECT_EQ(config["format_version"], 1);
+  config.erase("format_version");
+  config["cf_sigma"] = config["scm"]["cf_sigma"];
+  config["scm"].erase("cf_sigma");
+  WriteJsonFile(dir / "config.json", config);
+  Json run = ReadJsonFile(dir / "run.json");
+  for (const char* key : {"format_version", "run_id", "blas_core"}) run.erase(key);
+  WriteJsonFile(dir / "run.json", run);
+  Json state = ReadJsonFile(dir / "checkpoint" / "state.json");
+  EXPECT_EQ(state["format_version"], 1);
+  for (const char* key : {"format_version", "run_id", "scm_pretrained"}) state.erase(key);
+  WriteJsonFile(dir / "checkpoint" / "state.json", state);
+  auto resumed = Trainer::Resume(dir, 3);  // an epoch budget: config.json written again
+  EXPECT_EQ(resumed->RecordResume("format zero"), "");
+  resumed->Train(1, true);
+  EXPECT_EQ(resumed->EpochsDone(), 2);
+  resumed.reset();
+  EXPECT_EQ(ReadJsonFile(dir / "config.json")["format_version"], 1);
+  EXPECT_FALSE(ReadJsonFile(dir / "config.json").contains("cf_sigma"));
+  const Json run_now = ReadJsonFile(dir / "run.json");
+  EXPECT_EQ(run_now["format_version"], 1);
+  EXPECT_EQ(run_now["run_id"], "");
+  EXPECT_EQ(ReadJsonFile(dir / "checkpoint" / "state.json")["format_version"], 1);
+  // a format newer than this build's is refused before anything is read
+  state = ReadJsonFile(dir / "checkpoint" / "state.json");
+  state["format_version"] = 7;
+  WriteJsonFile(dir / "checkpoint" / "state.json", state);
+  try {
+    Trainer::Resume(dir);
+    FAIL() << "a state.json of format 7 resumed";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("state.json format 7 is newer than this cfgail reads (1)"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Methods, ResumeTest,
                          ::testing::Values("her", "goalgail", "cf-goalgail",
                                            "cf-goalgail+motivator"),

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cfgail/core/error.h"
+#include "cfgail/core/file_format.h"
 #include "cfgail/core/files.h"
 #include "cfgail/core/json.h"
 #include "cfgail/core/sha256.h"
@@ -44,6 +45,24 @@ Json FileHashes(const fs::path& dir) {
     if (e.is_regular_file() && name != "state.json") hashes[name] = Sha256HexOfFile(e.path());
   }
   return hashes;
+}
+
+// state.json 0 -> 1: "scm_pretrained" (true: every checkpoint before it was written after the
+// pretraining) and "run_id" ("" for runs from before ids) always named
+void NameScmAndRunId(Json& state) {
+  if (!state.contains("scm_pretrained")) state["scm_pretrained"] = true;
+  if (!state.contains("run_id")) state["run_id"] = "";
+}
+
+// state.json's format, of rank 0's and of every other rank's part
+const FileFormat& StateFileFormat() {
+  static const FileFormat format{"state.json", {&NameScmAndRunId}};
+  return format;
+}
+
+// a part's state.json at the current format
+Json ReadState(const fs::path& path) {
+  return Migrate(ReadJsonFile(path), StateFileFormat(), path.string());
 }
 
 // the folder of rank r > 0's part inside a checkpoint
@@ -116,8 +135,7 @@ void SetRankState(RunState& run, const Json& state, const std::string& where) {
   if (run.episodes < 0 || run.env_steps < 0 || run.wall_s < 0) {
     throw Error(where + ": 'episodes', 'env_steps' and 'wall_s' must not be negative");
   }
-  // checkpoints from before this key were all written after the pretraining
-  run.scm_pretrained = state.value("scm_pretrained", true);
+  run.scm_pretrained = JsonGet<bool>(state, "scm_pretrained", where);
   run.explore_rng.SetState(JsonGet<std::string>(state, "explore_rng", where));
   run.cf_rng.SetState(JsonGet<std::string>(state, "cf_rng", where));
   run.norm_rng.SetState(JsonGet<std::string>(state, "norm_rng", where));
@@ -138,7 +156,8 @@ void WritePart(const RunState& run, const fs::path& part) {
   run.agent->Save(part);
   run.buffer->Save((part / "buffer.bin").string());
   if (run.expert_buffer) run.expert_buffer->Save((part / "expert_buffer.bin").string());
-  if (run.rank > 0) WriteJsonFile(part / "state.json", RankState(run));
+  if (run.rank > 0)
+    WriteJsonFile(part / "state.json", Versioned(RankState(run), StateFileFormat()));
 }
 
 // the checkpoint's state.json, last: rank 0's counters and RNG states, the progress rows, the
@@ -149,9 +168,9 @@ void WriteState(const RunState& run, const fs::path& stage) {
   for (const Metrics& r : run.rows) rows.push_back(r);
   state["rows"] = rows;
   if (SizeOf(run.world) > 1) state["ranks"] = SizeOf(run.world);
-  if (!run.run_id.empty()) state["run_id"] = run.run_id;
+  state["run_id"] = run.run_id;
   state["files"] = FileHashes(stage);
-  WriteJsonFile(stage / "state.json", state);
+  WriteJsonFile(stage / "state.json", Versioned(state, StateFileFormat()));
 }
 
 // several ranks: each writes its part and reports it to rank 0 with the digest of its learnable
@@ -219,14 +238,14 @@ void SaveCheckpoint(const RunState& run, const fs::path& run_dir) {
 void LoadCheckpoint(RunState& run, const fs::path& run_dir, int ranks) {
   const fs::path dir = run_dir / "checkpoint";
   const std::string where = (dir / "state.json").string();
-  const Json state = ReadJsonFile(dir / "state.json");
+  const Json state = ReadState(dir / "state.json");
   const int written = state.contains("ranks") ? JsonGet<int>(state, "ranks", where) : 1;
   if (written != ranks) {
     throw Error(where + ": a checkpoint of " + std::to_string(written) + " ranks, expected " +
                 std::to_string(ranks) + " (config.json \"ranks\")");
   }
   // rank 0: the checkpoint is this run's (runs from before run ids carry none on either side)
-  const std::string written_for = state.value("run_id", "");
+  const std::string written_for = JsonGet<std::string>(state, "run_id", where);
   if (run.rank == 0 && written_for != run.run_id) {
     throw Error(where + ": the checkpoint of another run (run id '" + written_for +
                 "', this run's run.json says '" + run.run_id + "')");
@@ -240,7 +259,7 @@ void LoadCheckpoint(RunState& run, const fs::path& run_dir, int ranks) {
   if (run.rank == 0) {
     SetRankState(run, state, where);
   } else {
-    SetRankState(run, ReadJsonFile(part / "state.json"), (part / "state.json").string());
+    SetRankState(run, ReadState(part / "state.json"), (part / "state.json").string());
   }
   run.rows = ReadRows(state, where);
   if (run.epoch < 0 || run.epoch > run.config.epochs ||
@@ -254,8 +273,8 @@ void LoadCheckpoint(RunState& run, const fs::path& run_dir, int ranks) {
 int LoadAgent(Agent& agent, const fs::path& run_dir, const std::string& run_id) {
   const fs::path dir = run_dir / "checkpoint";
   const std::string where = (dir / "state.json").string();
-  const Json state = ReadJsonFile(dir / "state.json");
-  const std::string written_for = state.value("run_id", "");
+  const Json state = ReadState(dir / "state.json");
+  const std::string written_for = JsonGet<std::string>(state, "run_id", where);
   if (written_for != run_id) {
     throw Error(where + ": the checkpoint of another run (run id '" + written_for +
                 "', this run's run.json says '" + run_id + "')");

@@ -60,10 +60,10 @@ void TrainConfig::Validate() const {
   scm.Validate();
 }
 
-TrainConfig TrainConfig::FromJson(const Json& config) {
-  if (!config.is_object()) throw Error(std::string(kWhere) + ": expected a JSON object");
-  // the counterfactual keys that older configs hold at the top level belong to the SCM
-  Json j = config;
+namespace {
+
+// config.json 0 -> 1: the counterfactual keys move from the top level into scm
+void MoveCounterfactualKeysIntoScm(Json& j) {
   for (const char* key : {"cf_sigma", "cf_per_sample", "cf_source"}) {
     if (!j.contains(key)) continue;
     if (j.contains("scm") && j["scm"].is_object() && j["scm"].contains(key)) {
@@ -73,10 +73,23 @@ TrainConfig TrainConfig::FromJson(const Json& config) {
     j["scm"][key] = j[key];
     j.erase(key);
   }
+}
+
+}  // namespace
+
+const FileFormat& ConfigFileFormat() {
+  static const FileFormat format{"config.json", {&MoveCounterfactualKeysIntoScm}};
+  return format;
+}
+
+TrainConfig TrainConfig::FromJson(const Json& config) {
+  if (!config.is_object()) throw Error(std::string(kWhere) + ": expected a JSON object");
   TrainConfig c;
-  ConfigFromJson(j, kWhere, c);
+  ConfigFromJson(Migrate(config, ConfigFileFormat(), kWhere), kWhere, c);
   return c;
 }
+
+Json TrainConfig::ToFileJson() const { return Versioned(ToJson(), ConfigFileFormat()); }
 
 void ApplyOverride(Json& config, const std::string& assignment) {
   const auto eq = assignment.find('=');

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cfgail/core/config_fields.h"
+#include "cfgail/core/file_format.h"
 #include "cfgail/core/json.h"
 #include "cfgail/gail/discriminator.h"
 #include "cfgail/nn/normaliser.h"
@@ -154,12 +155,18 @@ struct TrainConfig {
   // Throws Error naming the key and the expected value.
   void Validate() const;
   Json ToJson() const { return ConfigToJson(*this); }
-  // Missing keys keep their defaults; unknown keys are errors. The top-level cf_sigma,
-  // cf_per_sample and cf_source of configs written before they moved into scm are read there.
+  // Missing keys keep their defaults; unknown keys are errors. A config of an older format
+  // (ConfigFileFormat; a --config file without "format_version" is one) is migrated first.
   static TrainConfig FromJson(const Json& j);
+  // config.json as a run writes it: ToJson with "format_version".
+  Json ToFileJson() const;
   bool UsesDemos() const { return method != Method::kHer; }
   bool PolicyOnMotivatorOnly() const { return policy_input == PolicyInput::kMotivator; }
 };
+
+// config.json's format: version 1 holds the counterfactual keys in scm (version 0, before
+// versions, had cf_sigma, cf_per_sample and cf_source at the top level).
+const FileFormat& ConfigFileFormat();
 
 // Applies "a.b=value" (value parsed as JSON, else taken as a string) to a config JSON object.
 // "bf16=true" is short for ddpg.bf16_matmul, discriminator.bf16_matmul and scm.bf16_matmul:

@@ -31,14 +31,32 @@ void WriteCsv(const std::filesystem::path& path, const std::vector<std::string>&
   WriteFileAtomic(path, out.str());
 }
 
+namespace {
+
+// run.json 0 -> 1: "run_id" and "blas_core" named everywhere, "" where unknown
+void NameIdAndCores(Json& run) {
+  if (!run.contains("run_id")) run["run_id"] = "";
+  if (!run.contains("blas_core")) run["blas_core"] = "";
+  if (!run.contains("resumes")) return;
+  for (Json& resume : run["resumes"]) {
+    if (resume.is_object() && !resume.contains("blas_core")) resume["blas_core"] = "";
+  }
+}
+
+}  // namespace
+
+const FileFormat& RunFileFormat() {
+  static const FileFormat format{"run.json", {&NameIdAndCores}};
+  return format;
+}
+
+Json ReadRunFile(const std::filesystem::path& path) {
+  const bool exists = std::filesystem::exists(path);
+  return Migrate(exists ? ReadJsonFile(path) : Json::object(), RunFileFormat(), path.string());
+}
+
 std::string ReadRunId(const std::filesystem::path& path) {
-  namespace fs = std::filesystem;
-  if (!fs::exists(path)) return "";
-  const Json run = ReadJsonFile(path);
-  if (!run.is_object()) throw Error(path.string() + ": expected a JSON object");
-  const Json id = run.value("run_id", Json(""));
-  if (!id.is_string()) throw Error(path.string() + ": 'run_id' must be a string");
-  return id.get<std::string>();
+  return JsonGet<std::string>(ReadRunFile(path), "run_id", path.string());
 }
 
 namespace {

@@ -7,14 +7,24 @@
 #include <string>
 #include <vector>
 
+#include "cfgail/core/file_format.h"
+#include "cfgail/core/json.h"
 #include "cfgail/data/episode.h"
 #include "cfgail/rl/replay_buffer.h"
 #include "cfgail/train/agent.h"
 
 namespace cfgail::train {
 
-// The run id of run.json ("" for runs from before ids, or without run.json); Error for a run.json
-// that is not a JSON object or whose run_id is not a string.
+// run.json's format: version 1 always names "run_id" and "blas_core" ("" for runs from before
+// ids and cores), at the top and in each of "resumes"; version 0, before versions, might not.
+const FileFormat& RunFileFormat();
+
+// run.json at `path` at the current format (a run from before run.json: that of an empty one);
+// Error for a file that is not a JSON object or of a newer format.
+Json ReadRunFile(const std::filesystem::path& path);
+
+// The run id of run.json ("" for runs from before ids, or without run.json); Error as
+// ReadRunFile, and for a run_id that is not a string.
 std::string ReadRunId(const std::filesystem::path& path);
 
 // Writes `rows` (one metrics map per epoch) as CSV with `columns` in order; a missing value is

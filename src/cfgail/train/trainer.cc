@@ -172,12 +172,14 @@ struct Trainer::Impl : RunState {
     }
     SaveCheckpoint(*this, run_dir);
     WriteProgress();  // the header alone: no epoch yet
-    WriteJsonFile(run_dir / "run.json", Json{{"run_id", run_id},
-                                             {"commit", BuildCommit()},
-                                             {"command", command},
-                                             {"blas_core", nn::BlasCore()},
-                                             {"bf16_products", nn::Bf16ProductPath().text}});
-    WriteJsonFile(run_dir / "config.json", config.ToJson());
+    WriteJsonFile(run_dir / "run.json",
+                  Versioned(Json{{"run_id", run_id},
+                                 {"commit", BuildCommit()},
+                                 {"command", command},
+                                 {"blas_core", nn::BlasCore()},
+                                 {"bf16_products", nn::Bf16ProductPath().text}},
+                            RunFileFormat()));
+    WriteJsonFile(run_dir / "config.json", config.ToFileJson());
   }
 
   // progress.csv: one row per epoch this trainer's state holds (rank 0 writes it)
@@ -436,7 +438,7 @@ std::unique_ptr<Trainer> Trainer::Load(const fs::path& run_dir, int epochs, Coll
     // progress.csv from the checkpoint's rows: a process killed after promoting its checkpoint
     // but before writing progress.csv left the file one epoch short
     impl->WriteProgress();
-    if (epochs > 0) WriteJsonFile(run_dir / "config.json", impl->config.ToJson());
+    if (epochs > 0) WriteJsonFile(run_dir / "config.json", impl->config.ToFileJson());
   }
   return std::unique_ptr<Trainer>(new Trainer(std::move(impl)));
 }
@@ -445,18 +447,19 @@ std::string Trainer::RecordResume(const std::string& command) {
   // run.json keeps the first call's commit, command and BLAS core; each resume appends its own
   if (impl_->rank != 0) return "";
   const fs::path path = impl_->run_dir / "run.json";
-  Json run = fs::exists(path) ? ReadJsonFile(path) : Json::object();  // an object, as Load checked
-  // the core the run last trained on: the last resume's, else the first call's (none in runs
+  Json run = ReadRunFile(path);  // as Load read it
+  // the core the run last trained on: the last resume's, else the first call's ("" in runs
   // from before run.json recorded it)
   const bool resumed = run.contains("resumes") && !run["resumes"].empty();
-  const std::string before = (resumed ? run["resumes"].back() : run).value("blas_core", "");
+  const std::string before =
+      JsonGet<std::string>(resumed ? run["resumes"].back() : run, "blas_core", path.string());
   const std::string now = nn::BlasCore();
   run["resumes"].push_back(Json{{"commit", BuildCommit()},
                                 {"command", command},
                                 {"from_epoch", impl_->epoch},
                                 {"blas_core", now},
                                 {"bf16_products", nn::Bf16ProductPath().text}});
-  WriteJsonFile(path, run);
+  WriteJsonFile(path, Versioned(run, RunFileFormat()));
   if (before.empty() || before == now) return "";
   return path.string() + ": the run trained on OpenBLAS core " + before + ", this process uses " +
          now + ", so from epoch " + std::to_string(impl_->epoch) +
