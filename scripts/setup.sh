@@ -17,6 +17,7 @@ packages=(
   pybind11-dev python3-dev            # the Python module
   libopenmpi-dev openmpi-bin          # data-parallel training over MPI (mpirun -np N cfgail train)
   python3 python3-h5py python3-numpy python3-matplotlib  # dataset interop test, figures
+  python3-torch                       # a policy's state_dict in torch (the Python module's test)
   python3-venv                        # .venv/: the pinned Python stack of the tests (below)
 )
 

@@ -246,6 +246,41 @@ class ModuleTest(unittest.TestCase):
             self.assertTrue(policy.state_dict()["actor.0.weight"].any())
             del policy
 
+    def test_state_dict_loads_into_torch(self):
+        # the actor's arrays load, strictly, into the torch.nn.Sequential they name (Debian's
+        # python3-torch), which then gives act()'s actions on normalised (s, g)
+        import torch
+
+        policy = cfgail.load_policy(self.run_dir)
+        state, norm = policy.state_dict(), policy.config["normaliser"]
+        actor_state = {k[len("actor."):]: torch.from_numpy(v) for k, v in state.items()
+                       if k.startswith("actor.")}
+        widths = [actor_state[f"{i}.weight"].shape for i in range(0, 2 * len(actor_state), 2)
+                  if f"{i}.weight" in actor_state]
+        layers = []
+        for i, (out_dim, in_dim) in enumerate(widths):
+            layers.append(torch.nn.Linear(in_dim, out_dim))
+            layers.append(torch.nn.ReLU() if i + 1 < len(widths) else torch.nn.Tanh())
+        actor = torch.nn.Sequential(*layers)
+        actor.load_state_dict(actor_state)  # strict: every name and shape as torch's own
+
+        def normalise(x, key):
+            x = np.clip(x, -norm["clip_raw"], norm["clip_raw"])
+            x = (x - state[f"{key}.mean"]) / np.maximum(state[f"{key}.std"], norm["eps"])
+            return np.clip(x, -norm["clip_range"], norm["clip_range"])
+
+        env = cfgail.make(policy.env)
+        obs, _ = env.reset(seed=21)
+        for t in range(5):
+            x = np.concatenate([normalise(obs["observation"], "obs_norm"),
+                                normalise(obs["desired_goal"], "goal_norm")]).astype(np.float32)
+            with torch.no_grad():
+                ours = actor(torch.from_numpy(x)).numpy()
+            np.testing.assert_allclose(ours, policy.act(obs), rtol=1e-4, atol=1e-5,
+                                       err_msg=f"t={t}")
+            obs, *_ = env.step(policy.act(obs))
+        del policy
+
     def test_policy_of_a_run_on_read_only_storage(self):
         # a read-only bind mount of a copy of the run (root only), without its .lock file too
         copy, mounted = os.path.join(self.tmp, "ro_copy"), os.path.join(self.tmp, "ro_mounted")
