@@ -15,19 +15,13 @@ namespace {
 
 struct PyPolicy {
   std::unique_ptr<train::SavedPolicy> run;
-  int obs_dim = 0, goal_dim = 0;
   ObjectLock lock = std::make_shared<std::mutex>();
 };
 
 PyPolicy Load(const std::string& run_dir) {
   PyPolicy p;
-  {
-    py::gil_scoped_release free;
-    p.run = train::SavedPolicy::Load(run_dir);
-  }
-  const std::unique_ptr<env::GoalEnv> env = env::MakeEnv(p.run->Config().env);
-  p.obs_dim = env->ObsDim();
-  p.goal_dim = env->GoalDim();
+  py::gil_scoped_release free;
+  p.run = train::SavedPolicy::Load(run_dir);
   return p;
 }
 
@@ -53,7 +47,7 @@ void BindPolicy(py::module_& m) {
       .def(
           "act",
           [](PyPolicy& p, const py::handle& obs) {
-            return Act(p.run->Policy(), p.lock, obs, p.obs_dim, p.goal_dim);
+            return Act(p.run->Policy(), p.lock, obs, p.run->Env().ObsDim(), p.run->Env().GoalDim());
           },
           py::arg("obs"), "The policy's action for an obs dict (no exploration)")
       .def(

@@ -65,6 +65,15 @@ Json ReadState(const fs::path& path) {
   return Migrate(ReadJsonFile(path), StateFileFormat(), path.string());
 }
 
+// the checkpoint's state.json names the run id of the run's run.json
+void CheckRunId(const Json& state, const std::string& run_id, const std::string& where) {
+  const std::string written_for = JsonGet<std::string>(state, "run_id", where);
+  if (written_for != run_id) {
+    throw Error(where + ": the checkpoint of another run (run id '" + written_for +
+                "', this run's run.json says '" + run_id + "')");
+  }
+}
+
 // the folder of rank r > 0's part inside a checkpoint
 std::string PartName(int rank) { return "rank-" + std::to_string(rank); }
 
@@ -245,11 +254,7 @@ void LoadCheckpoint(RunState& run, const fs::path& run_dir, int ranks) {
                 std::to_string(ranks) + " (config.json \"ranks\")");
   }
   // rank 0: the checkpoint is this run's (runs from before run ids carry none on either side)
-  const std::string written_for = JsonGet<std::string>(state, "run_id", where);
-  if (run.rank == 0 && written_for != run.run_id) {
-    throw Error(where + ": the checkpoint of another run (run id '" + written_for +
-                "', this run's run.json says '" + run.run_id + "')");
-  }
+  if (run.rank == 0) CheckRunId(state, run.run_id, where);
   // this rank's part: its files checked against the hashes, its counters and RNG states
   const fs::path part = PartOf(dir, run.rank);
   CheckFileHashes(state, dir, run.rank, where);
@@ -274,11 +279,7 @@ int LoadAgent(Agent& agent, const fs::path& run_dir, const std::string& run_id) 
   const fs::path dir = run_dir / "checkpoint";
   const std::string where = (dir / "state.json").string();
   const Json state = ReadState(dir / "state.json");
-  const std::string written_for = JsonGet<std::string>(state, "run_id", where);
-  if (written_for != run_id) {
-    throw Error(where + ": the checkpoint of another run (run id '" + written_for +
-                "', this run's run.json says '" + run_id + "')");
-  }
+  CheckRunId(state, run_id, where);
   CheckFileHashes(state, dir, 0, where, /*buffers=*/false);
   agent.Load(dir);
   return JsonGet<int>(state, "epoch", where);

@@ -26,7 +26,8 @@ class SavedPolicy {
   // obs -> action [4]: pi(s, g) or pi(e_m(s, g, mu_u*)) (eq. 9-10), no exploration.
   expert::Policy& Policy() { return agent_->Policy(); }
   const TrainConfig& Config() const { return config_; }
-  int Epoch() const { return epoch_; }  // the epochs the checkpoint has trained
+  const env::GoalEnv& Env() const { return *env_; }  // the run's task
+  int Epoch() const { return epoch_; }               // the epochs the checkpoint has trained
   // What the policy computes with, by name (Agent::PolicyState).
   std::vector<NamedArray> State() const { return agent_->PolicyState(); }
 
