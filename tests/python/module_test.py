@@ -281,6 +281,29 @@ class ModuleTest(unittest.TestCase):
             obs, *_ = env.step(policy.act(obs))
         del policy
 
+    def test_torch_and_cfgail_in_one_process_either_order(self):
+        # Debian's python3-torch and cfgail link the same LibTorch: imported in either order, a
+        # loaded policy acts as in a process without torch, and torch still computes
+        script = """
+import sys, numpy as np
+first, second = sys.argv[1:3]
+mods = {m: __import__(m) for m in (first, second)}
+cfgail, torch = mods["cfgail"], mods["torch"]
+policy = cfgail.load_policy(sys.argv[3])
+obs, _ = cfgail.make(policy.env).reset(seed=21)
+print(" ".join(repr(float(a)) for a in policy.act(obs)))
+assert float(torch.ones(3).sum()) == 3.0
+"""
+        plain = cfgail.load_policy(self.run_dir)
+        obs, _ = cfgail.make(plain.env).reset(seed=21)
+        expected = " ".join(repr(float(a)) for a in plain.act(obs))
+        del plain
+        for order in (("torch", "cfgail"), ("cfgail", "torch")):
+            r = subprocess.run([sys.executable, "-c", script, *order, self.run_dir],
+                               capture_output=True, text=True)
+            self.assertEqual(r.returncode, 0, f"{order}: {r.stderr}")
+            self.assertEqual(r.stdout.strip(), expected, order)
+
     def test_policy_of_a_run_on_read_only_storage(self):
         # a read-only bind mount of a copy of the run (root only), without its .lock file too
         copy, mounted = os.path.join(self.tmp, "ro_copy"), os.path.join(self.tmp, "ro_mounted")

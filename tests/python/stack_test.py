@@ -7,6 +7,8 @@
   passes Gymnasium's env checker, truncates at 50 steps, computes what cfgail.make's env computes
   for the same seed and actions, and works under the standard wrappers and a sync vector env;
   render_mode="rgb_array" draws frames of the current state, several envs in turn;
+- Gymnasium-Robotics: its own Fetch envs reset goals and objects over the ranges cfgail's do,
+  compute the same rewards, and the stateless experts succeed on them;
 - Minari's DataCollector around `cfgail/FetchReach-v0` records a dataset that `cfgail inspect`
   reads and `cfgail train --demos` trains on.
 
@@ -187,6 +189,54 @@ class GymnasiumTest(unittest.TestCase):
         from cfgail.gymnasium_env import FetchEnv
         with self.assertRaisesRegex(ValueError, "render_mode 'ansi'"):
             FetchEnv("FetchReach", render_mode="ansi")
+
+
+class GymnasiumRoboticsTest(unittest.TestCase):
+    """cfgail's tasks against Gymnasium-Robotics' own Fetch envs (PyPI's MuJoCo): the same reset
+    ranges, the same reward, and the stateless experts succeed on theirs as on ours
+    (experiments/gr_fidelity.py measures the same on 100 episodes)."""
+
+    GR_ID = {"FetchReach": "FetchReach-v4", "FetchPush": "FetchPush-v4",
+             "FetchPickAndPlace": "FetchPickAndPlace-v4", "FetchSlide": "FetchSlide-v4"}
+
+    @staticmethod
+    def resets(env, what, seeds=100):
+        """[seeds, 3] goals (what="goal") or object positions at reset of seeds 0.."""
+        obs = [env.reset(seed=s)[0] for s in range(seeds)]
+        return np.array([o["desired_goal"] if what == "goal" else o["observation"][3:6]
+                         for o in obs])
+
+    def test_agrees_with_gymnasium_robotics(self):
+        import gymnasium
+        import gymnasium_robotics
+
+        gymnasium.register_envs(gymnasium_robotics)
+        rng = np.random.default_rng(0)
+        for task in cfgail.env_names():
+            ours, theirs = cfgail.make(task), gymnasium.make(self.GR_ID[task]).unwrapped
+            # reset ranges: each coordinate's extremes over 100 seeds within 2 cm of theirs
+            # (a range 5 cm off, or a shifted centre, fails)
+            for what in ("goal",) if task == "FetchReach" else ("goal", "object"):
+                a, b = self.resets(ours, what), self.resets(theirs, what)
+                np.testing.assert_allclose(a.min(0), b.min(0), atol=0.02, err_msg=f"{task} {what}")
+                np.testing.assert_allclose(a.max(0), b.max(0), atol=0.02, err_msg=f"{task} {what}")
+            # the reward on the same pairs, around the success distance
+            achieved = rng.uniform(1.0, 1.6, (2000, 3))
+            desired = achieved + rng.uniform(-0.06, 0.06, achieved.shape)
+            r_ours = ours.compute_reward(achieved, desired, {})
+            np.testing.assert_array_equal(r_ours, theirs.compute_reward(achieved, desired, {}),
+                                          err_msg=task)
+            self.assertTrue(0.1 < (r_ours == 0).mean() < 0.9, task)
+            # the stateless expert reaches the goal on their env (FetchSlide's plain striker
+            # succeeds on neither: its planning expert needs cfgail's simulator)
+            if task != "FetchSlide":
+                expert, wins = cfgail.expert(task), 0
+                for seed in range(10):
+                    obs, _ = theirs.reset(seed=seed)
+                    for _ in range(50):
+                        obs, _, _, _, info = theirs.step(expert.act(obs))
+                    wins += info["is_success"]
+                self.assertGreaterEqual(wins, 9, task)
 
 
 if __name__ == "__main__":
