@@ -34,12 +34,15 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 # .venv/: gymnasium, minari, gymnasium-robotics, mujoco, h5py and numpy at the versions of
-# python/requirements-test.txt, for the tests that meet cfgail in a Python user's stack (made
-# again when the requirements change)
+# python/requirements-test.txt, for the tests that meet cfgail in a Python user's stack and the
+# one that builds and installs its wheel (made again when the requirements change)
 if ! cmp -s python/requirements-test.txt .venv/requirements-test.txt 2>/dev/null; then
   rm -rf .venv
   /usr/bin/python3 -m venv .venv
   .venv/bin/pip install -q --disable-pip-version-check -r python/requirements-test.txt
+  # numpy's wheel, for the fresh venv into which tests/python/install_test.py installs cfgail
+  .venv/bin/pip download -q --disable-pip-version-check --no-deps -d .venv/wheels \
+    "$(grep '^numpy==' python/requirements-test.txt)"
   cp python/requirements-test.txt .venv/requirements-test.txt
 fi
 

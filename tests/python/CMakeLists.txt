@@ -9,3 +9,9 @@ add_test(NAME PythonStackTest.GymnasiumEnvsAndMinariDatasets
                  $<TARGET_FILE:cfgail>)
 set_tests_properties(PythonStackTest.GymnasiumEnvsAndMinariDatasets PROPERTIES
                      LABELS env TIMEOUT 300 ENVIRONMENT PYTHONPATH=${CMAKE_BINARY_DIR}/python)
+# `pip install .` into a fresh venv: the wheel builds (in build/wheel/, incrementally), installs
+# and imports from elsewhere
+add_test(NAME PythonInstallTest.PipInstallIntoAFreshVenv
+         COMMAND ${CFGAIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/install_test.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(PythonInstallTest.PipInstallIntoAFreshVenv PROPERTIES
+                     LABELS env TIMEOUT 2400)
