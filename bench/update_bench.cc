@@ -58,7 +58,7 @@ void FetchReward(const float* next_achieved, const float* goal, int n, float* re
 
 // `episodes` random episodes of FetchPush shapes in `buffer`, each also added to the learner's
 // normalisers as training adds them (goals HER-relabelled)
-void FillRandom(train::Learner& learner, rl::ReplayBuffer& buffer, int episodes) {
+void FillRandom(train::PolicyLearner& learner, rl::ReplayBuffer& buffer, int episodes) {
   Rng rng(7);
   data::Episode e;
   e.obs_dim = kObs, e.goal_dim = kGoal, e.action_dim = kAction;
@@ -76,7 +76,7 @@ void FillRandom(train::Learner& learner, rl::ReplayBuffer& buffer, int episodes)
   }
 }
 
-// the 'her' rows: the policy update of training itself (Learner::UpdatePolicy: 40 batches of
+// the 'her' rows: the policy update of training itself (PolicyLearner::UpdatePolicy: 40 batches of
 // sampling with HER relabelling, normalised rows, DDPG's actor and critic steps, then the
 // targets) on random FetchPush-shaped data, its time per update split into training's phases
 Json BenchHer(const BenchOptions& options, const rl::DdpgConfig& ddpg) {
@@ -86,7 +86,7 @@ Json BenchHer(const BenchOptions& options, const rl::DdpgConfig& ddpg) {
   const std::unique_ptr<train::Learner> learner =
       train::MakeLearner(config, {kObs, kGoal, kAction}, FetchReward);
   rl::ReplayBuffer buffer(kObs, kGoal, kAction, kHorizon, 1000, 1);
-  FillRandom(*learner, buffer, 1000);
+  FillRandom(learner->Policy(), buffer, 1000);
   const double round_seconds = options.seconds / std::max(1, options.repeats);
   std::vector<double> update_ms;
   std::map<std::string, std::vector<double>> phase_ms;
@@ -97,7 +97,7 @@ Json BenchHer(const BenchOptions& options, const rl::DdpgConfig& ddpg) {
     const auto start = Clock::now();
     while (updates == 0 ||
            std::chrono::duration<double>(Clock::now() - start).count() < round_seconds) {
-      learner->UpdatePolicy(buffer, nullptr);
+      learner->Policy().UpdatePolicy(buffer, nullptr);
       updates += config.updates_per_cycle;
     }
     const double wall_ms = 1e3 * std::chrono::duration<double>(Clock::now() - start).count();

@@ -1,14 +1,15 @@
-// Tests of what each method adds (methods.h): the counterfactual rows of cf-goalgail on D's
-// policy side (from the source the config names, and not the plain policy rows), their absence
-// for goalgail, the HER relabelling share of the normalisers' goals, and the keys of the
+// Tests of what each method's components do (methods.h): the counterfactual rows of cf-goalgail
+// on D's policy side (from the source the config names, and not the plain policy rows), their
+// absence for goalgail, the HER relabelling share of the normalisers' goals, and the keys of the
 // goalgail-authors preset: the reward with its success term, the target at success, the expert
 // rows of a DDPG batch, D's policy-side goals and the noise on both sides' actions.
-#include "cfgail/train/methods.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "cfgail/train/cf_goalgail.h"
+#include "cfgail/train/goalgail.h"
+#include "cfgail/train/her.h"
 #include "cfgail/train/presets.h"
 #include "cfgail/train/rollout.h"
 #include "tiny_run.h"
@@ -53,7 +54,7 @@ TEST(CounterfactualRowsTest, ComeFromTheConfiguredSourceAndDifferFromThePolicyRo
        {scm::CounterfactualSource::kPolicy, scm::CounterfactualSource::kExpert}) {
     CfGoalGail method(CfConfig(source), kDims, SparseReward);
     Rng rng(2);
-    const torch::Tensor rows = method.CounterfactualRows(policy, expert, rng);
+    const torch::Tensor rows = method.Scm().CounterfactualRows(policy, expert, rng);
     ASSERT_EQ(rows.sizes(), (std::vector<int64_t>{8, kDims.obs + kDims.goal + kDims.action}));
     // the states are the source's rows, one counterfactual per row (cf_per_sample 1)
     const Rows& from = source == scm::CounterfactualSource::kExpert ? expert : policy;
@@ -66,17 +67,10 @@ TEST(CounterfactualRowsTest, ComeFromTheConfiguredSourceAndDifferFromThePolicyRo
     EXPECT_FALSE(torch::allclose(rows.slice(1, kDims.obs + kDims.goal), from.a));
     // D's policy side of eq. 8 carries them after the policy rows
     const gail::DiscriminatorBatch batch =
-        gail::AssembleBatch(expert.Tuples(), policy.Tuples(), rows, 0.0);
+        gail::AssembleBatch(expert.Tuples(), policy.Tuples(), {rows}, 0.0);
     EXPECT_EQ(batch.policy_in.size(0), 16);
     EXPECT_TRUE(batch.policy_in.slice(0, 8).equal(rows));
   }
-}
-
-TEST(CounterfactualRowsTest, GoalGailHasNone) {
-  torch::manual_seed(1);
-  GoalGail method(TinyConfig("goalgail"), kDims, SparseReward);
-  Rng rng(2);
-  EXPECT_FALSE(method.CounterfactualRows(RandomRows(8, 0.0f), RandomRows(8, 1.0f), rng).defined());
 }
 
 // an episode of T steps whose desired goal is 1 everywhere and achieved goal 0 everywhere
@@ -98,11 +92,12 @@ TEST(NormaliserUpdateTest, GoalsAreRelabelledAtFutureP) {
   for (const double future_p : {0.0, 0.8, 1.0}) {
     TrainConfig c = TinyConfig("her");
     c.future_p = future_p;
-    Learner learner(c, kDims, SparseReward);
+    Her learner(c, kDims, SparseReward);
     Rng rng(4);
-    for (int k = 0; k < 100; ++k) learner.UpdateNormalisers(TwoGoalEpisode(50), rng);
+    for (int k = 0; k < 100; ++k) learner.Policy().UpdateNormalisers(TwoGoalEpisode(50), rng);
     // the goal mean is the share of goals kept (desired = 1); 5,000 draws: std error 0.006
-    EXPECT_NEAR(learner.GoalNorm().Mean()[0], 1.0 - future_p, 0.025) << "future_p " << future_p;
+    EXPECT_NEAR(learner.Policy().GoalNorm().Mean()[0], 1.0 - future_p, 0.025)
+        << "future_p " << future_p;
   }
 }
 
@@ -124,8 +119,8 @@ TEST(AuthorsRewardTest, IsSuccessPlusATenthOfLogDRowByRow) {
   torch::manual_seed(3);
   GoalGail method(AuthorsConfig("goalgail"), kDims, SparseReward);
   const Rows rows = HalfSuccessRows(16);
-  const torch::Tensor r = method.Reward(rows);
-  const torch::Tensor logits = method.Discriminator()->Logits(gail::JoinTuples(rows.Tuples()));
+  const torch::Tensor r = method.Reward().Of(rows);
+  const torch::Tensor logits = method.Reward().D().Logits(gail::JoinTuples(rows.Tuples()));
   for (int i = 0; i < rows.n; ++i) {
     const double success = rows.r_env[i][0].item<float>() == 0.0f ? 1.0 : 0.0;
     const double d = 1.0 / (1.0 + std::exp(-logits[i][0].item<double>()));
@@ -134,9 +129,9 @@ TEST(AuthorsRewardTest, IsSuccessPlusATenthOfLogDRowByRow) {
   // a D that says ~0 everywhere (output bias -100): success + 0.1 ln 1e-8, the floor of the eps
   {
     torch::NoGradGuard no_grad;
-    method.Discriminator()->Parameters().back().fill_(-100.0);
+    method.Reward().D().Parameters().back().fill_(-100.0);
   }
-  const torch::Tensor floor = method.Reward(rows);
+  const torch::Tensor floor = method.Reward().Of(rows);
   for (int i = 0; i < rows.n; ++i) {
     const double success = rows.r_env[i][0].item<float>() == 0.0f ? 1.0 : 0.0;
     EXPECT_NEAR(floor[i][0].item<double>(), success + 0.1 * std::log(1e-8), 1e-5) << "row " << i;
@@ -144,8 +139,8 @@ TEST(AuthorsRewardTest, IsSuccessPlusATenthOfLogDRowByRow) {
   // the default reward is log D alone, whatever the success
   torch::manual_seed(3);
   GoalGail plain(TinyConfig("goalgail"), kDims, SparseReward);
-  const torch::Tensor r0 = plain.Reward(rows);
-  const torch::Tensor l0 = plain.Discriminator()->Logits(gail::JoinTuples(rows.Tuples()));
+  const torch::Tensor r0 = plain.Reward().Of(rows);
+  const torch::Tensor l0 = plain.Reward().D().Logits(gail::JoinTuples(rows.Tuples()));
   EXPECT_TRUE(torch::allclose(r0, torch::log_sigmoid(l0), 1e-5, 1e-6));
 }
 
@@ -166,8 +161,8 @@ TEST(AuthorsTargetTest, ASuccessTransitionsTargetIsItsRewardClippedToZero) {
     GoalGail method(preset ? AuthorsConfig("goalgail") : TinyConfig("goalgail"), kDims,
                     SparseReward);
     const Rows rows = HalfSuccessRows(16);
-    const rl::DdpgBatch batch = method.PolicyBatch(rows);
-    const torch::Tensor y = method.Ddpg().TargetQ(batch);
+    const rl::DdpgBatch batch = method.Policy().PolicyBatch(rows);
+    const torch::Tensor y = method.Policy().Ddpg().TargetQ(batch);
     int positive = 0;
     for (int i = 0; i < rows.n; i += 2) {
       const float r = batch.rewards[i][0].item<float>();
@@ -198,18 +193,32 @@ std::unique_ptr<rl::ReplayBuffer> ConstantBuffer(double value, uint64_t seed) {
   return buffer;
 }
 
+TEST(CounterfactualRowsTest, GoalGailHasNoneAndCfGoalGailOnePerSourceRow) {
+  // the rows each method puts beside the policy's on D's policy side (ProbeRewards measures D on
+  // the same rows its update uses): none for goalgail (eq. 7), C = cf_per_sample * 8 for eq. 8
+  auto policy = ConstantBuffer(0.0, 5), expert = ConstantBuffer(1.0, 6);
+  torch::manual_seed(1);
+  GoalGail goalgail(TinyConfig("goalgail"), kDims, SparseReward);
+  CfGoalGail cf(CfConfig(scm::CounterfactualSource::kPolicy), kDims, SparseReward);
+  Rng rng(2);
+  const RewardSamples plain = goalgail.ProbeRewards(*policy, *expert, 8, rng);
+  EXPECT_EQ(plain.policy.size(), 8u);
+  EXPECT_TRUE(plain.counterfactual.empty());
+  EXPECT_EQ(cf.ProbeRewards(*policy, *expert, 8, rng).counterfactual.size(), 8u);
+}
+
 TEST(ExpertMixTest, ADdpgBatchHoldsExactlyTheExpertCount) {
   const TrainConfig c = AuthorsConfig("goalgail");
-  Learner learner(c, kDims, SparseReward);
+  GoalGail learner(c, kDims, SparseReward);
   auto policy = ConstantBuffer(0.0, 5), expert = ConstantBuffer(1.0, 6);
-  const rl::TransitionBatch b = learner.SamplePolicyTransitions(*policy, expert.get());
+  const rl::TransitionBatch b = learner.Policy().SamplePolicyTransitions(*policy, expert.get());
   ASSERT_EQ(b.size, c.batch_size + 96);
   int from_expert = 0;
   for (int i = 0; i < b.size; ++i) from_expert += b.obs[static_cast<size_t>(i) * kDims.obs] == 1.0f;
   EXPECT_EQ(from_expert, 96);
   // without expert_mix (the default) none
-  Learner plain(TinyConfig("goalgail"), kDims, SparseReward);
-  EXPECT_EQ(plain.SamplePolicyTransitions(*policy, expert.get()).size, c.batch_size);
+  GoalGail plain(TinyConfig("goalgail"), kDims, SparseReward);
+  EXPECT_EQ(plain.Policy().SamplePolicyTransitions(*policy, expert.get()).size, c.batch_size);
 }
 
 // the std of the action columns of D's input rows [N, obs + goal + action]
@@ -225,7 +234,8 @@ TEST(DiscriminatorBatchTest, BothSidesActionsCarryTheNoisesStd) {
     c.discriminator.action_noise = noise;
     GoalGail method(c, kDims, SparseReward);
     Rng rng(9);
-    const gail::DiscriminatorBatch batch = method.DiscriminatorBatchFor(*policy, *expert, rng);
+    const gail::DiscriminatorBatch batch =
+        method.Reward().BatchFor(method.Policy(), *policy, *expert, NoCounterfactualRows, rng);
     // 256 rows x 4 actions per side: the sample std within 0.01 of 0.15
     EXPECT_NEAR(ActionStd(batch.expert_in), noise, 0.01) << "noise " << noise;
     EXPECT_NEAR(ActionStd(batch.policy_in), noise, 0.01) << "noise " << noise;
@@ -242,7 +252,8 @@ TEST(DiscriminatorBatchTest, PolicySideKeepsItsOwnGoalsUnderPolicyGoalsOwn) {
     c.discriminator.policy_goals = goals;
     GoalGail method(c, kDims, SparseReward);
     Rng rng(12);
-    const gail::DiscriminatorBatch batch = method.DiscriminatorBatchFor(*policy, *expert, rng);
+    const gail::DiscriminatorBatch batch =
+        method.Reward().BatchFor(method.Policy(), *policy, *expert, NoCounterfactualRows, rng);
     const torch::Tensor policy_goal = batch.policy_in.slice(1, kDims.obs, kDims.obs + 1);
     const torch::Tensor expert_goal = batch.expert_in.slice(1, kDims.obs, kDims.obs + 1);
     const bool one_goal = (policy_goal == policy_goal[0][0]).all().item<bool>();

@@ -101,8 +101,8 @@ struct RankLearner {
       const data::Episode tried = RunEpisode(*env, noisy, seed + 500);
       StoreEpisode(shown, *expert);
       StoreEpisode(tried, *policy);
-      learner->UpdateNormalisers(shown, rng);
-      learner->UpdateNormalisers(tried, rng);
+      learner->Policy().UpdateNormalisers(shown, rng);
+      learner->Policy().UpdateNormalisers(tried, rng);
     }
   }
 
@@ -111,8 +111,8 @@ struct RankLearner {
     learner->PretrainScm(*expert);
     for (int cycle = 0; cycle < 2; ++cycle) {
       learner->FinetuneScm(*policy, *expert);
-      learner->UpdateDiscriminator(*policy, *expert, rng);
-      learner->UpdatePolicy(*policy, expert.get());
+      learner->UpdateReward(*policy, *expert, rng);
+      learner->Policy().UpdatePolicy(*policy, expert.get());
     }
   }
 
@@ -139,12 +139,10 @@ TEST_P(MpiMethodTest, LearnableStateIsTheSameOnBothRanksAfterUpdates) {
 // gradients over the ranks, as the run's own D does
 TEST(MpiTest, AResetDiscriminatorStaysOnTheRanks) {
   RankLearner shared("goalgail", g_world);
-  auto* goalgail = dynamic_cast<GoalGail*>(shared.learner.get());
-  ASSERT_NE(goalgail, nullptr);
   torch::manual_seed(40 + g_world->Rank());  // alone, each rank would start D elsewhere
-  goalgail->ResetDiscriminator(TinyConfig("goalgail").discriminator);
+  shared.learner->ResetDiscriminator(TinyConfig("goalgail").discriminator);
   for (int k = 0; k < 2; ++k) {
-    shared.learner->UpdateDiscriminator(*shared.policy, *shared.expert, shared.rng);
+    shared.learner->UpdateReward(*shared.policy, *shared.expert, shared.rng);
   }
   const std::vector<std::string> digests = AllTexts(shared.Digest());
   EXPECT_EQ(digests[0], digests[1]) << "the reset D differs between the ranks";

@@ -1,5 +1,5 @@
-// End-to-end: training's DDPG + HER update (Learner::UpdatePolicy, the path every run takes) must
-// learn a sparse-reward 2-D point-mass goal-reaching task, with nothing of Fetch in the way.
+// End-to-end: training's DDPG + HER update (PolicyLearner::UpdatePolicy, the path every run takes)
+// must learn a sparse-reward 2-D point-mass goal-reaching task, with nothing of Fetch in the way.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -57,7 +57,7 @@ struct PointMass {
       e.desired_goals.insert(e.desired_goals.end(), obs.desired_goal.begin(),
                              obs.desired_goal.end());
       if (t == kT) break;
-      const std::vector<double> action = learner->Act(obs);
+      const std::vector<double> action = learner->Policy().Act(obs);
       const bool random = explore && rng.Uniform01() < 0.3;
       for (int d = 0; d < kDim; ++d) {
         double a = random ? rng.Uniform(-1, 1) : action[d] + (explore ? rng.Normal(0, 0.2) : 0.0);
@@ -85,9 +85,9 @@ struct PointMass {
     for (int k = 0; k < 2; ++k) {
       const data::Episode e = Run(true);
       StoreEpisode(e, buffer);
-      learner->UpdateNormalisers(e, rng);
+      learner->Policy().UpdateNormalisers(e, rng);
     }
-    learner->UpdatePolicy(buffer, nullptr);
+    learner->Policy().UpdatePolicy(buffer, nullptr);
   }
 
   std::unique_ptr<Learner> learner;

@@ -9,10 +9,11 @@ namespace cfgail::gail {
 torch::Tensor JoinTuples(const Tuples& rows) { return torch::cat({rows.s, rows.g, rows.a}, 1); }
 
 DiscriminatorBatch AssembleBatch(const Tuples& expert, const Tuples& policy,
-                                 const torch::Tensor& counterfactual_in, double mismatch_p) {
+                                 const std::vector<torch::Tensor>& counterfactual_in,
+                                 double mismatch_p) {
   // eq. 8's policy side D_pi u D_pi^cf, with the mismatched expert rows, joined once
   std::vector<torch::Tensor> policy_side = {JoinTuples(policy)};
-  if (counterfactual_in.defined()) policy_side.push_back(counterfactual_in);
+  policy_side.insert(policy_side.end(), counterfactual_in.begin(), counterfactual_in.end());
   if (mismatch_p > 0) {
     policy_side.push_back(MismatchedGoalRows(expert.s, expert.g, expert.a, mismatch_p));
   }

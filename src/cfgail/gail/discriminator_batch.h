@@ -8,6 +8,8 @@
 
 #include <torch/torch.h>
 
+#include <vector>
+
 #include "cfgail/core/rng.h"
 
 namespace cfgail::gail {
@@ -26,10 +28,12 @@ struct DiscriminatorBatch {
   torch::Tensor policy_in;  // [P + C + M, obs + goal + action]
 };
 
-// Expert side: `expert`. Policy side: `policy` [P rows], `counterfactual_in` [C, obs + goal +
-// action] when defined, and MismatchedGoalRows(expert, mismatch_p) [M rows] when mismatch_p > 0.
+// Expert side: `expert`. Policy side: `policy` [P rows], each of `counterfactual_in` [C, obs +
+// goal + action] (eq. 8; none for eq. 7), and MismatchedGoalRows(expert, mismatch_p) [M rows]
+// when mismatch_p > 0.
 DiscriminatorBatch AssembleBatch(const Tuples& expert, const Tuples& policy,
-                                 const torch::Tensor& counterfactual_in, double mismatch_p);
+                                 const std::vector<torch::Tensor>& counterfactual_in,
+                                 double mismatch_p);
 
 // `rows` [N, obs + goal + action] with N(0, std^2) noise (drawn from `rng`, row by row) added to
 // their last `action_dim` columns, which are then clipped to [-1, 1]: [N, obs + goal + action].

@@ -29,19 +29,23 @@ CounterfactualGoals SampleCounterfactualGoals(const std::vector<float>& g_raw, i
   return out;
 }
 
+Counterfactuals Intervene(const torch::Tensor& s, const std::vector<float>& g_raw, int goal_dim,
+                          const ScmConfig& config, const nn::Normaliser& goal_norm, Rng& rng) {
+  ScopedPhase phase("cf/goals");
+  Counterfactuals cf;
+  cf.goals = SampleCounterfactualGoals(g_raw, goal_dim, config, goal_norm, rng);
+  cf.s = s.index_select(0, cf.goals.index);
+  return cf;
+}
+
 Counterfactuals MakeCounterfactuals(CausalModel& model, const torch::Tensor& s,
                                     const torch::Tensor& g, const torch::Tensor& a,
                                     const std::vector<float>& g_raw,
                                     const nn::Normaliser& goal_norm, Rng& rng, const Actor& actor) {
-  Counterfactuals cf;
-  {
-    ScopedPhase phase("cf/goals");
-    cf.goals = SampleCounterfactualGoals(g_raw, static_cast<int>(g.size(1)), model.Config(),
-                                         goal_norm, rng);
-  }
+  Counterfactuals cf =
+      Intervene(s, g_raw, static_cast<int>(g.size(1)), model.Config(), goal_norm, rng);
   // abduction and prediction: m' = e_m(s, g', e_u(s, g, a)) (eq. 6)
   ScopedPhase phase("cf/motivators");
-  cf.s = s.index_select(0, cf.goals.index);
   cf.m_prime =
       model.CounterfactualMotivator(cf.s, g.index_select(0, cf.goals.index),
                                     a.index_select(0, cf.goals.index), cf.goals.normalised);

@@ -45,6 +45,13 @@ struct Counterfactuals {
   torch::Tensor a_prime;  // [N, action] pi(s, g', m')
 };
 
+// The intervention of eq. 8 alone for source rows with states s [B, obs] and goals g_raw
+// [B * goal] (env units): goals g' (SampleCounterfactualGoals) and their source states s [N, obs];
+// m_prime and a_prime undefined. MakeCounterfactuals and the plain policy's counterfactuals (no
+// SCM) both start here.
+Counterfactuals Intervene(const torch::Tensor& s, const std::vector<float>& g_raw, int goal_dim,
+                          const ScmConfig& config, const nn::Normaliser& goal_norm, Rng& rng);
+
 // D_pi^cf of eq. 8 for source tuples s [B, obs], g [B, goal], a [B, action] (normalised) whose
 // goals are g_raw [B * goal] in env units.
 Counterfactuals MakeCounterfactuals(CausalModel& model, const torch::Tensor& s,

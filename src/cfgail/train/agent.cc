@@ -3,7 +3,6 @@
 #include "cfgail/core/error.h"
 #include "cfgail/nn/data_parallel.h"
 #include "cfgail/train/methods.h"
-#include "cfgail/train/probes.h"
 
 namespace cfgail::train {
 
@@ -11,14 +10,16 @@ namespace cfgail::train {
 struct Agent::Impl : expert::Policy {
   std::unique_ptr<Learner> learner;
 
-  std::vector<double> Act(const env::GoalObservation& obs) override { return learner->Act(obs); }
-  std::string Name() const override { return "cfgail-" + MethodName(learner->Config().method); }
+  std::vector<double> Act(const env::GoalObservation& obs) override {
+    return learner->Policy().Act(obs);
+  }
+  std::string Name() const override { return "cfgail-" + MethodName(Config().method); }
+  const TrainConfig& Config() const { return learner->Policy().Config(); }
 
   // the expert buffer, which every step of an imitation method needs
   rl::ReplayBuffer* Demos(rl::ReplayBuffer* expert) const {
-    if (expert == nullptr && learner->Config().UsesDemos()) {
-      throw Error("method " + MethodName(learner->Config().method) +
-                  " needs expert demonstrations");
+    if (expert == nullptr && Config().UsesDemos()) {
+      throw Error("method " + MethodName(Config().method) + " needs expert demonstrations");
     }
     return expert;
   }
@@ -63,7 +64,7 @@ std::vector<NamedArray> Agent::PolicyState() const {
 }
 
 void Agent::UpdateNormalisers(const data::Episode& episode, Rng& rng) {
-  impl_->learner->UpdateNormalisers(episode, rng);
+  impl_->learner->Policy().UpdateNormalisers(episode, rng);
 }
 
 Metrics Agent::PretrainScm(rl::ReplayBuffer* expert) {
@@ -78,32 +79,28 @@ Metrics Agent::FinetuneScm(rl::ReplayBuffer& policy, rl::ReplayBuffer* expert) {
 
 Metrics Agent::UpdateDiscriminator(rl::ReplayBuffer& policy, rl::ReplayBuffer* expert, Rng& rng) {
   rl::ReplayBuffer* demos = impl_->Demos(expert);
-  return demos ? impl_->learner->UpdateDiscriminator(policy, *demos, rng) : Metrics{};
+  return demos ? impl_->learner->UpdateReward(policy, *demos, rng) : Metrics{};
 }
 
 Metrics Agent::UpdatePolicy(rl::ReplayBuffer& policy, rl::ReplayBuffer* expert) {
-  return impl_->learner->UpdatePolicy(policy, impl_->Demos(expert));
+  return impl_->learner->Policy().UpdatePolicy(policy, impl_->Demos(expert));
 }
 
 void Agent::ResetDiscriminator(const gail::DiscriminatorConfig& config) {
-  auto* goalgail = dynamic_cast<GoalGail*>(impl_->learner.get());
-  if (goalgail == nullptr) {
-    throw Error("method " + MethodName(impl_->learner->Config().method) + " has no discriminator");
-  }
-  goalgail->ResetDiscriminator(config);
+  impl_->learner->ResetDiscriminator(config);
 }
 
 RewardSamples Agent::SampleRewards(rl::ReplayBuffer& policy, rl::ReplayBuffer& expert, int rows,
                                    Rng& rng) {
-  return ProbeRewards(*impl_->learner, policy, expert, rows, rng);
+  return impl_->learner->ProbeRewards(policy, expert, rows, rng);
 }
 
 std::vector<float> Agent::EpisodeRewards(const data::Episode& episode) {
-  return ProbeEpisodeRewards(*impl_->learner, episode);
+  return impl_->learner->ProbeEpisodeRewards(episode);
 }
 
 CounterfactualQuality Agent::MeasureCounterfactuals(rl::ReplayBuffer& expert, int rows, Rng& rng) {
-  return ProbeCounterfactuals(*impl_->learner, expert, rows, rng);
+  return impl_->learner->ProbeCounterfactuals(expert, rows, rng);
 }
 
 void Agent::Save(const std::filesystem::path& dir) const { impl_->learner->Save(dir); }

@@ -1,8 +1,9 @@
-// Agent: the learnable parts of one run (the method's Learner of methods.h: normalisers, DDPG,
-// and D and the causal model where the method has them) and Algorithm 1's steps on them. Acting
-// and learning both go through here, so the trainer, the evaluator and the benchmarks share one
-// code path. LibTorch types stay behind the pimpl: none appears in this interface (config.h
-// still brings the torch headers in, through the module configs it holds).
+// Agent: one run's method (methods.h: its components, the policy learner and, where the method
+// has them, the reward model D and the counterfactual model) as the trainer, the evaluator, the
+// benchmarks and the Python module meet it. Its job: the one LibTorch-free face of a method
+// (the pimpl keeps every torch type out of this interface; config.h still brings the torch
+// headers in, through the module configs it holds), the check that an imitation method has its
+// demos, and the policy as an expert::Policy; Algorithm 1's steps and the probes go through it.
 #pragma once
 
 #include <filesystem>

@@ -1,5 +1,5 @@
-// train: Algorithm 1 of the paper in one function; her and goalgail run it too, their Learner
-// leaving out the steps they do not have (methods.h).
+// train: Algorithm 1 of the paper in one function; her and goalgail run it too, each method
+// saying what it does at the steps it has no component for (methods.h).
 #pragma once
 
 #include <functional>

@@ -28,46 +28,57 @@ env::GoalObservation CounterfactualObservation(const rl::TransitionBatch& b, int
 
 }  // namespace
 
-RewardSamples ProbeRewards(Learner& learner, rl::ReplayBuffer& policy, rl::ReplayBuffer& expert,
-                           int rows, Rng& rng) {
+RewardSamples ProbeRewards(const PolicyLearner& learner, RewardModel& reward,
+                           rl::ReplayBuffer& policy, rl::ReplayBuffer& expert, int rows,
+                           const PolicySideRows& extra, Rng& rng) {
   RewardSamples out;
-  gail::Discriminator* d = learner.Discriminator();
-  if (d == nullptr) return out;
+  gail::Discriminator& d = reward.D();
   const double share = learner.Config().future_p;
   const Rows p = learner.Sample(policy, rows, share);
   const Rows e = learner.Sample(expert, rows, share);
-  out.policy = nn::TensorValues(d->Prob(gail::JoinTuples(p.Tuples())));
-  out.expert = nn::TensorValues(d->Prob(gail::JoinTuples(e.Tuples())));
-  const torch::Tensor cf = learner.CounterfactualRows(p, e, rng);
-  if (cf.defined()) out.counterfactual = nn::TensorValues(d->Prob(cf));
+  out.policy = nn::TensorValues(d.Prob(gail::JoinTuples(p.Tuples())));
+  out.expert = nn::TensorValues(d.Prob(gail::JoinTuples(e.Tuples())));
+  for (const torch::Tensor& cf : extra(p, e, rng)) {
+    const std::vector<float> values = nn::TensorValues(d.Prob(cf));
+    out.counterfactual.insert(out.counterfactual.end(), values.begin(), values.end());
+  }
   return out;
 }
 
-std::vector<float> ProbeEpisodeRewards(Learner& learner, const data::Episode& episode) {
-  gail::Discriminator* d = learner.Discriminator();
-  if (d == nullptr) return {};
+std::vector<float> ProbeEpisodeRewards(const PolicyLearner& learner, RewardModel& reward,
+                                       const data::Episode& episode) {
   // (s_t, g, a_t) of the episode with its own desired goal, normalised
   const int steps = episode.Steps();
   torch::Tensor s = FloatRows(episode.observations, steps, episode.obs_dim);
   torch::Tensor g = FloatRows(episode.desired_goals, steps, episode.goal_dim);
   learner.ObsNorm().Normalise(s.data_ptr<float>(), steps, s.data_ptr<float>());
   learner.GoalNorm().Normalise(g.data_ptr<float>(), steps, g.data_ptr<float>());
-  return nn::TensorValues(
-      d->Prob(gail::JoinTuples({s, g, FloatRows(episode.actions, steps, episode.action_dim)})));
+  return nn::TensorValues(reward.D().Prob(
+      gail::JoinTuples({s, g, FloatRows(episode.actions, steps, episode.action_dim)})));
 }
 
-CounterfactualQuality ProbeCounterfactuals(Learner& learner, rl::ReplayBuffer& expert, int rows,
+CounterfactualActions PlainCounterfactualActions(PolicyLearner& learner, const Rows& source,
+                                                 Rng& rng) {
+  CounterfactualActions out;
+  out.cf = scm::Intervene(source.s, source.g_raw, learner.Dims().goal, learner.Config().scm,
+                          learner.GoalNorm(), rng);
+  out.cf.a_prime = learner.ActOn(out.cf.s, out.cf.goals.normalised);
+  out.plain = out.cf.a_prime;
+  return out;
+}
+
+CounterfactualQuality ProbeCounterfactuals(const PolicyLearner& learner, rl::ReplayBuffer& expert,
+                                           int rows, const CounterfactualActionsFn& actions,
                                            Rng& rng) {
   const AgentDims d = learner.Dims();
   const std::string& task = learner.Config().env;
   const int compared_dims = expert::ComparedActionDims(task);
   const rl::TransitionBatch b = learner.SampleTransitions(expert, rows, learner.Config().future_p);
   // the method's action for each g' (eq. 6 for cf-goalgail), and the policy's without abduction
-  const scm::Counterfactuals cf = learner.Counterfactuals(learner.Normalise(b), rng);
-  const torch::Tensor plain = cf.m_prime.defined()
-                                  ? learner.Ddpg().Act(learner.ActorIn(cf.s, cf.goals.normalised))
-                                  : cf.a_prime;
-  const std::vector<float> cf_v = nn::TensorValues(cf.a_prime), plain_v = nn::TensorValues(plain);
+  const CounterfactualActions made = actions(learner.Normalise(b), rng);
+  const scm::Counterfactuals& cf = made.cf;
+  const std::vector<float> cf_v = nn::TensorValues(cf.a_prime);
+  const std::vector<float> plain_v = nn::TensorValues(made.plain);
   // L2 distances to the expert's own action for (s, g') over the compared dims
   auto distance = [&](const std::vector<double>& truth, auto action_at) {
     double d2 = 0.0;
@@ -76,7 +87,7 @@ CounterfactualQuality ProbeCounterfactuals(Learner& learner, rl::ReplayBuffer& e
   };
   CounterfactualQuality q;
   q.rows = static_cast<int>(cf.goals.rows.size());
-  q.abducted = cf.m_prime.defined();
+  q.abducted = made.abducted;
   for (int i = 0; i < q.rows; ++i) {
     const std::vector<double> truth = expert::ExpertAction(
         task, CounterfactualObservation(b, static_cast<int>(cf.goals.rows[i]), cf.goals.raw, i, d));
