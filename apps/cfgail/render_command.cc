@@ -10,7 +10,7 @@
 #include "cfgail/core/error.h"
 #include "cfgail/env/fetch_env.h"
 #include "cfgail/train/rollout.h"
-#include "cfgail/train/trainer.h"
+#include "cfgail/train/saved_policy.h"
 #include "cfgail/viz/episode_video.h"
 #include "commands.h"
 
@@ -100,16 +100,16 @@ void AddRenderCommand(CLI::App& app) {
     }
     viz::CheckVideoOptions(*options);
     RequireOutsideCheckpoint(*dir, {options->video, options->frames});
-    // the policy's test episodes and D along them
-    std::unique_ptr<train::Trainer> trainer = train::Trainer::Open(*dir, LockMode::kRead);
-    const train::TrainConfig& config = trainer->Config();
-    const std::vector<data::Episode> tests = trainer->TestEpisodes(*episodes, *seed);
+    // the policy's test episodes and D along them (policy and D alone, no replay buffers)
+    std::unique_ptr<train::SavedPolicy> run = train::SavedPolicy::Load(*dir);
+    const train::TrainConfig& config = run->Config();
+    const std::vector<data::Episode> tests = run->TestEpisodes(*episodes, *seed);
     std::vector<std::vector<float>> d;
-    for (const data::Episode& e : tests) d.push_back(trainer->EpisodeRewards(e));
+    for (const data::Episode& e : tests) d.push_back(run->EpisodeRewards(e));
     // replayed on a fresh env of the task, rendered
     env::FetchEnv env(env::FetchTaskByName(config.env));
     options->title = config.env + "  " + train::MethodName(config.method) + "  epoch " +
-                     std::to_string(trainer->EpochsDone());
+                     std::to_string(run->Epoch());
     const viz::VideoSummary summary = viz::RenderEpisodes(env, ShownEpisodes(tests, d), *options);
     PrintVideoSummary(*options, summary, tests);
   });

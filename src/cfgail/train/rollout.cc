@@ -1,6 +1,10 @@
 #include "cfgail/train/rollout.h"
 
 #include <algorithm>
+#include <string>
+
+#include "cfgail/core/error.h"
+#include "cfgail/data/minari_dataset.h"
 
 namespace cfgail::train {
 namespace {
@@ -66,6 +70,19 @@ Demos RecordDemos(env::GoalEnv& env, int count, uint64_t seed,
     if (on_episode) on_episode(i + 1, demos.episodes.back());
   }
   return demos;
+}
+
+std::vector<data::Episode> ReadDemoEpisodes(const std::filesystem::path& dir,
+                                            const env::GoalEnv& env) {
+  std::vector<data::Episode> episodes = data::ReadDataset(dir, env.Name()).episodes;
+  for (size_t i = 0; i < episodes.size(); ++i) {
+    if (episodes[i].Steps() != env.MaxEpisodeSteps()) {
+      throw Error(dir.string() + ": demo episodes must have " +
+                  std::to_string(env.MaxEpisodeSteps()) + " steps, episode_" + std::to_string(i) +
+                  " has " + std::to_string(episodes[i].Steps()));
+    }
+  }
+  return episodes;
 }
 
 rl::RewardFn EnvReward(const env::GoalEnv& env) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <vector>
 
@@ -33,6 +34,11 @@ struct Demos {
 // trainer (a run's own demos) and `cfgail demos`.
 Demos RecordDemos(env::GoalEnv& env, int count, uint64_t seed,
                   const std::function<void(int done, const data::Episode&)>& on_episode = {});
+
+// The episodes of the dataset at `dir` for `env`'s task, each of the task's full horizon (Error
+// naming `dir` otherwise): a run's demos/, or the user's --demos.
+std::vector<data::Episode> ReadDemoEpisodes(const std::filesystem::path& dir,
+                                            const env::GoalEnv& env);
 
 // HER's reward for relabelled goals: the environment's own ComputeReward (`env` outlives it).
 rl::RewardFn EnvReward(const env::GoalEnv& env);

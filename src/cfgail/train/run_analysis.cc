@@ -1,12 +1,14 @@
 #include "cfgail/train/run_analysis.h"
 
 #include <algorithm>
+#include <functional>
 
 #include "cfgail/core/error.h"
 #include "cfgail/core/files.h"
 #include "cfgail/env/goal_env.h"
 #include "cfgail/train/rollout.h"
 #include "cfgail/train/run_files.h"
+#include "cfgail/train/saved_policy.h"
 #include "cfgail/train/trainer.h"
 
 namespace cfgail::train {
@@ -15,13 +17,14 @@ namespace {
 
 // The goal-sensitivity probe: mean D along each demo (all steps, and the last kProbeEndSteps)
 // with its own goal, then with the goal of each of `goal_sources` in its place. A D that rewards
-// reaching the goal scores a demo lower under a goal it does not reach.
-std::vector<GoalProbeRow> ProbeGoals(Trainer& trainer,
+// reaching the goal scores a demo lower under a goal it does not reach. `d_along` is D along an
+// episode with its own goal ([T]).
+using DAlong = std::function<std::vector<float>(const data::Episode&)>;
+std::vector<GoalProbeRow> ProbeGoals(const std::vector<data::Episode>& demos, const DAlong& d_along,
                                      const std::vector<data::Episode>& goal_sources) {
   std::vector<GoalProbeRow> rows;
-  const std::vector<data::Episode>& demos = trainer.Demos();
   auto probe = [&](int demo, int goal_episode, double shift, const data::Episode& e) {
-    const std::vector<float> d = trainer.EpisodeRewards(e);
+    const std::vector<float> d = d_along(e);
     const std::vector<float> end(d.end() - std::min<long>(kProbeEndSteps, d.size()), d.end());
     rows.push_back({demo, goal_episode, shift, MeanStd(d).first, MeanStd(end).first});
   };
@@ -39,9 +42,9 @@ std::vector<GoalProbeRow> ProbeGoals(Trainer& trainer,
 }
 
 // The goal probe over `goal_sources` written to `path`; its file and its two means as JSON
-Json WriteProbe(Trainer& trainer, const std::vector<data::Episode>& goal_sources,
-                const fs::path& path) {
-  const std::vector<GoalProbeRow> probe = ProbeGoals(trainer, goal_sources);
+Json WriteProbe(const std::vector<data::Episode>& demos, const DAlong& d_along,
+                const std::vector<data::Episode>& goal_sources, const fs::path& path) {
+  const std::vector<GoalProbeRow> probe = ProbeGoals(demos, d_along, goal_sources);
   WriteGoalProbe(path, probe);
   std::vector<float> own, other;
   for (const GoalProbeRow& r : probe) (r.goal_episode < 0 ? own : other).push_back(r.d_mean);
@@ -54,21 +57,23 @@ Json WriteProbe(Trainer& trainer, const std::vector<data::Episode>& goal_sources
 
 Json EvaluateRun(const fs::path& run_dir, int episodes, uint64_t seed, bool write_rewards) {
   if (episodes <= 0) throw Error("--episodes must be positive, got " + std::to_string(episodes));
-  std::unique_ptr<Trainer> trainer = Trainer::Open(run_dir, LockMode::kWrite);
-  const std::vector<data::Episode> tests = trainer->TestEpisodes(episodes, seed);
+  // the policy and D alone (no replay buffers), the run locked as a writer of its eval files
+  std::unique_ptr<SavedPolicy> run = SavedPolicy::Load(run_dir, LockMode::kWrite);
+  const std::vector<data::Episode> tests = run->TestEpisodes(episodes, seed);
   Json result = {{"run", run_dir.string()},
-                 {"env", trainer->Config().env},
-                 {"method", MethodName(trainer->Config().method)},
-                 {"epoch", trainer->EpochsDone()},
+                 {"env", run->Config().env},
+                 {"method", MethodName(run->Config().method)},
+                 {"epoch", run->Epoch()},
                  {"episodes", episodes},
                  {"seed", seed},
                  {"success_rate", SuccessRate(tests)}};
-  if (write_rewards && trainer->Config().UsesDemos()) {
+  if (write_rewards && run->Config().UsesDemos()) {
+    const DAlong d_along = [&](const data::Episode& e) { return run->EpisodeRewards(e); };
     std::vector<std::vector<float>> rewards;
-    for (const data::Episode& e : tests) rewards.push_back(trainer->EpisodeRewards(e));
+    for (const data::Episode& e : tests) rewards.push_back(d_along(e));
     WriteEvalRewards(run_dir / "eval_rewards.csv", tests, rewards);
     result["rewards"] = (run_dir / "eval_rewards.csv").string();
-    result.update(WriteProbe(*trainer, tests, run_dir / "eval_goal_probe.csv"));
+    result.update(WriteProbe(run->Demos(), d_along, tests, run_dir / "eval_goal_probe.csv"));
   }
   WriteJsonFile(run_dir / "eval.json", result);
   return result;
@@ -107,7 +112,8 @@ Json RefitRun(const fs::path& run_dir, const fs::path& out_dir, const RefitOptio
                  {"episodes", options.episodes},
                  {"episode_seed", options.episode_seed},
                  {"last_cycle", last}};
-  result.update(WriteProbe(*trainer, tests, out_dir / "eval_goal_probe.csv"));
+  const DAlong d_along = [&](const data::Episode& e) { return trainer->EpisodeRewards(e); };
+  result.update(WriteProbe(trainer->Demos(), d_along, tests, out_dir / "eval_goal_probe.csv"));
   WriteJsonFile(out_dir / "refit.json", result);
   return result;
 }

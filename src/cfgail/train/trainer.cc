@@ -192,26 +192,12 @@ struct Trainer::Impl : RunState {
     if (config.demos.empty()) {
       recorded = RecordDemos(*env, config.num_demos, SplitSeed(config.seed, kDemoEpisodes));
     } else {
-      recorded.episodes = ReadDemos(config.demos);
+      recorded.episodes = ReadDemoEpisodes(config.demos, *env);
       recorded.info = DatasetInfoFor(*env, expert::MakeExpert(*env)->Name());
       config.num_demos = static_cast<int>(recorded.episodes.size());
     }
     demos = recorded.episodes;
     if (rank == 0) data::WriteDataset(DemosDir(), recorded.info, demos);
-  }
-
-  // the episodes of the dataset at `dir`, each of the task's full horizon (errors name `dir`:
-  // the user's dataset at a start, the run's demos/ at a resume)
-  std::vector<data::Episode> ReadDemos(const fs::path& dir) const {
-    std::vector<data::Episode> episodes = data::ReadDataset(dir, config.env).episodes;
-    for (size_t i = 0; i < episodes.size(); ++i) {
-      if (episodes[i].Steps() != env->MaxEpisodeSteps()) {
-        throw Error(dir.string() + ": demo episodes must have " +
-                    std::to_string(env->MaxEpisodeSteps()) + " steps, episode_" +
-                    std::to_string(i) + " has " + std::to_string(episodes[i].Steps()));
-      }
-    }
-    return episodes;
   }
 
   // the expert buffer, relabelled like policy data; demos also seed the normalisers
@@ -430,7 +416,7 @@ std::unique_ptr<Trainer> Trainer::Load(const fs::path& run_dir, int epochs, Coll
     if (to_train) CheckRewardSamples(run_dir / "rewards" / "samples.csv.gz");
   }
   if (config.UsesDemos()) {
-    impl->demos = impl->ReadDemos(impl->DemosDir());
+    impl->demos = ReadDemoEpisodes(impl->DemosDir(), *impl->env);
     impl->LoadExpertBuffer(false);
   }
   LoadCheckpoint(*impl, run_dir, config.ranks);
