@@ -3,14 +3,14 @@
 task over the same seeded episodes:
 - success: the stateless scripted expert of the task (cfgail.expert(name), which acts on the
   observation alone: for FetchSlide the plain striker) acting on each env, 50 steps an episode;
-- reset distributions: the object's position (observation[3:6]) and the goal at reset, mean and
-  range on each env;
+- reset distributions: the object's position (observation[3:6]) and the goal after --resets
+  seeded resets, mean and range on each env;
 - compute_reward: cfgail's and GR's on the same (achieved, desired) pairs: each achieved goal of
   both envs' episodes against its episode's goal, the episode before's, and a point near it (up
   to 0.06 away per coordinate, around the 0.05 success distance).
 
 usage: PYTHONPATH=build/python .venv/bin/python experiments/gr_fidelity.py [--episodes 100]
-       [--json out.json]
+       [--resets 1000] [--json out.json]
 """
 import argparse
 import json
@@ -26,19 +26,18 @@ GR_ID = {"FetchReach": "FetchReach-v4", "FetchPush": "FetchPush-v4",
 
 
 def rollouts(env, expert, episodes, steps):
-    """Seeded expert episodes: success of each, first observation of each, every achieved goal
-    [episodes * steps, 3] and the episode's desired goal for each of them."""
-    success, firsts, achieved, desired = [], [], [], []
+    """Seeded expert episodes: success of each, every achieved goal [episodes * steps, 3] and the
+    episode's desired goal for each of them."""
+    success, achieved, desired = [], [], []
     for seed in range(episodes):
         obs, _ = env.reset(seed=seed)
-        firsts.append(obs)
         info = {}
         for _ in range(steps):
             obs, _, _, _, info = env.step(expert.act(obs))
             achieved.append(obs["achieved_goal"])
             desired.append(obs["desired_goal"])
         success.append(float(info["is_success"]))
-    return np.array(success), firsts, np.array(achieved), np.array(desired)
+    return np.array(success), np.array(achieved), np.array(desired)
 
 
 def spread(values):
@@ -47,18 +46,19 @@ def spread(values):
             "max": np.round(values.max(0), 4).tolist()}
 
 
-def compare_task(task, episodes):
+def compare_task(task, episodes, resets):
     """One task's row: success, reset spreads and compute_reward agreement on both envs."""
     ours = cfgail.make(task)
     theirs = gymnasium.make(GR_ID[task]).unwrapped
     expert = cfgail.expert(task)
     steps = ours.max_episode_steps
-    row = {"task": task, "gr_env": GR_ID[task], "episodes": episodes}
+    row = {"task": task, "gr_env": GR_ID[task], "episodes": episodes, "resets": resets}
     runs = {}
     for name, env in (("cfgail", ours), ("gr", theirs)):
-        success, firsts, achieved, desired = rollouts(env, expert, episodes, steps)
+        success, achieved, desired = rollouts(env, expert, episodes, steps)
         runs[name] = (achieved, desired)
         row[f"{name}_success"] = float(success.mean())
+        firsts = [env.reset(seed=seed)[0] for seed in range(resets)]
         row[f"{name}_goal"] = spread(np.array([o["desired_goal"] for o in firsts]))
         if task != "FetchReach":
             row[f"{name}_object"] = spread(np.array([o["observation"][3:6] for o in firsts]))
@@ -81,10 +81,11 @@ def compare_task(task, episodes):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--episodes", type=int, default=100, help="seeded episodes per env and task")
+    parser.add_argument("--resets", type=int, default=1000, help="seeded resets per env and task")
     parser.add_argument("--json", help="also write the rows to this file")
     args = parser.parse_args()
     gymnasium.register_envs(gymnasium_robotics)
-    rows = [compare_task(task, args.episodes) for task in cfgail.env_names()]
+    rows = [compare_task(task, args.episodes, args.resets) for task in cfgail.env_names()]
     print(f"{'task':<18} {'success cfgail':>14} {'success GR':>10} {'reward pairs':>12} "
           f"{'successes':>9} {'disagree':>8}")
     for r in rows:
