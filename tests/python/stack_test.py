@@ -6,7 +6,8 @@
 - Gymnasium: `gymnasium.make("cfgail/<task>-v0")` for the four tasks gives real gymnasium.spaces,
   passes Gymnasium's env checker, truncates at 50 steps, computes what cfgail.make's env computes
   for the same seed and actions, and works under the standard wrappers and a sync vector env;
-  render_mode="rgb_array" draws frames of the current state, several envs in turn;
+  render_mode="rgb_array" draws frames of the current state, several envs in turn, and
+  Gymnasium's RecordVideo writes them as one MP4 per episode;
 - Gymnasium-Robotics: its own Fetch envs reset goals and objects over the ranges cfgail's do,
   compute the same rewards, and the stateless experts succeed on them;
 - Minari's DataCollector around `cfgail/FetchReach-v0` records a dataset that `cfgail inspect`
@@ -155,6 +156,30 @@ class GymnasiumTest(unittest.TestCase):
         a.reset(seed=3)
         b.reset(seed=3)
         np.testing.assert_array_equal(a.reset()[0]["desired_goal"], b.reset()[0]["desired_goal"])
+
+    def test_record_video_writes_each_episode(self):
+        # Gymnasium's RecordVideo (moviepy) over the rgb_array frames: one MP4 per episode, of the
+        # reset's frame and one per step at the env's render_fps
+        import gymnasium
+        import imageio_ffmpeg
+
+        with tempfile.TemporaryDirectory(prefix="cfgail_video_test_") as folder:
+            env = gymnasium.wrappers.RecordVideo(
+                gymnasium.make("cfgail/FetchReach-v0", render_mode="rgb_array", width=64,
+                               height=48),
+                video_folder=folder, episode_trigger=lambda episode: True, disable_logger=True)
+            for seed in (0, 1):
+                env.reset(seed=seed)
+                done = False
+                while not done:
+                    _, _, terminated, truncated, _ = env.step(env.action_space.sample())
+                    done = terminated or truncated
+            env.close()
+            videos = sorted(os.listdir(folder))
+            self.assertEqual(videos, ["rl-video-episode-0.mp4", "rl-video-episode-1.mp4"])
+            frames, seconds = imageio_ffmpeg.count_frames_and_secs(os.path.join(folder, videos[0]))
+            self.assertEqual(frames, 51)
+            self.assertAlmostEqual(seconds, 51 / env.metadata["render_fps"], delta=0.05)
 
     def test_rgb_array_frames_show_the_state(self):
         import gymnasium
