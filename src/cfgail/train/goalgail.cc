@@ -24,10 +24,8 @@ std::vector<float> GoalGail::ProbeEpisodeRewards(const data::Episode& episode) {
 }
 
 CounterfactualQuality GoalGail::ProbeCounterfactuals(rl::ReplayBuffer& expert, int rows, Rng& rng) {
-  return train::ProbeCounterfactuals(
-      policy_, expert, rows,
-      [this](const Rows& source, Rng& r) { return PlainCounterfactualActions(policy_, source, r); },
-      rng);
+  return train::ProbeCounterfactuals(policy_, expert, rows, PlainCounterfactualActions(policy_),
+                                     rng);
 }
 
 void GoalGail::Save(const std::filesystem::path& dir) const {

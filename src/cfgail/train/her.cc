@@ -10,10 +10,8 @@ Her::Her(const TrainConfig& config, AgentDims dims, rl::RewardFn env_reward, Col
               reward_) {}
 
 CounterfactualQuality Her::ProbeCounterfactuals(rl::ReplayBuffer& expert, int rows, Rng& rng) {
-  return train::ProbeCounterfactuals(
-      policy_, expert, rows,
-      [this](const Rows& source, Rng& r) { return PlainCounterfactualActions(policy_, source, r); },
-      rng);
+  return train::ProbeCounterfactuals(policy_, expert, rows, PlainCounterfactualActions(policy_),
+                                     rng);
 }
 
 void Her::ResetDiscriminator(const gail::DiscriminatorConfig&) {

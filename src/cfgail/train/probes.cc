@@ -57,14 +57,15 @@ std::vector<float> ProbeEpisodeRewards(const PolicyLearner& learner, RewardModel
       gail::JoinTuples({s, g, FloatRows(episode.actions, steps, episode.action_dim)})));
 }
 
-CounterfactualActions PlainCounterfactualActions(PolicyLearner& learner, const Rows& source,
-                                                 Rng& rng) {
-  CounterfactualActions out;
-  out.cf = scm::Intervene(source.s, source.g_raw, learner.Dims().goal, learner.Config().scm,
-                          learner.GoalNorm(), rng);
-  out.cf.a_prime = learner.ActOn(out.cf.s, out.cf.goals.normalised);
-  out.plain = out.cf.a_prime;
-  return out;
+CounterfactualActionsFn PlainCounterfactualActions(PolicyLearner& learner) {
+  return [&learner](const Rows& source, Rng& rng) {
+    CounterfactualActions out;
+    out.cf = scm::Intervene(source.s, source.g_raw, learner.Dims().goal, learner.Config().scm,
+                            learner.GoalNorm(), rng);
+    out.cf.a_prime = learner.ActOn(out.cf.s, out.cf.goals.normalised);
+    out.plain = out.cf.a_prime;
+    return out;
+  };
 }
 
 CounterfactualQuality ProbeCounterfactuals(const PolicyLearner& learner, rl::ReplayBuffer& expert,

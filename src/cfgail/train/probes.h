@@ -35,9 +35,9 @@ struct CounterfactualActions {
 };
 using CounterfactualActionsFn = std::function<CounterfactualActions(const Rows& source, Rng& rng)>;
 
-// Without an SCM: g' by eq. 8's intervention and a' = plain = pi(s, g').
-CounterfactualActions PlainCounterfactualActions(PolicyLearner& learner, const Rows& source,
-                                                 Rng& rng);
+// Without an SCM: g' by eq. 8's intervention and a' = plain = pi(s, g') of `learner` (kept by
+// reference).
+CounterfactualActionsFn PlainCounterfactualActions(PolicyLearner& learner);
 
 // Mean L2 distances, over `rows` expert rows with counterfactual goals g', from the scripted
 // expert's action for (s, g') to the method's counterfactual action (`actions`), to the plain
