@@ -34,8 +34,8 @@ if(NOT CFGAIL_PYTHON_ONLY)
   include(CTest)
 endif()
 
-# modules, in dependency order: core <- env <- expert; core <- data; core <- nn <- rl <- {gail, scm} <- train;
-# env <- viz
+# modules, in dependency order: core <- env <- expert; core <- data; core <- nn <- rl <- {gail, scm} <- train
+# <- run <- eval; env <- viz
 add_subdirectory(src/cfgail/core)
 add_subdirectory(src/cfgail/env)
 add_subdirectory(src/cfgail/viz)
@@ -46,6 +46,8 @@ add_subdirectory(src/cfgail/rl)
 add_subdirectory(src/cfgail/gail)
 add_subdirectory(src/cfgail/scm)
 add_subdirectory(src/cfgail/train)
+add_subdirectory(src/cfgail/run)
+add_subdirectory(src/cfgail/eval)
 add_subdirectory(python)
 if(CFGAIL_PYTHON_ONLY)
   return()

@@ -16,7 +16,7 @@
 #include "bench/cycle_products.h"
 #include "cfgail/core/phase_times.h"
 #include "cfgail/env/goal_env.h"
-#include "cfgail/train/trainer.h"
+#include "cfgail/run/trainer.h"
 
 namespace cfgail::bench {
 namespace {
@@ -56,7 +56,7 @@ Json BenchCycle(const BenchOptions& options, const std::string& method,
 
   // a warm-up epoch, then each repeat one epoch with its phases timed
   TempRun run(method + (overrides.empty() ? "" : "-variant"));
-  auto trainer = train::Trainer::Create(config, run.dir, "cfgail bench update");
+  auto trainer = run::Trainer::Create(config, run.dir, "cfgail bench update");
   trainer->Train(1, /*quiet=*/true);
   std::map<std::string, std::vector<double>> phase_ms;  // per cycle; epoch/ phases per epoch
   std::vector<double> cycle_ms;

@@ -10,7 +10,7 @@ find_package(pybind11 REQUIRED CONFIG)
 pybind11_add_module(cfgail_python MODULE NO_EXTRAS
   module.cc arrays.cc env_bindings.cc expert_bindings.cc data_bindings.cc policy_bindings.cc)
 target_include_directories(cfgail_python PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(cfgail_python PRIVATE cfgail_train cfgail_viz)
+target_link_libraries(cfgail_python PRIVATE cfgail_eval cfgail_viz)
 target_compile_options(cfgail_python PRIVATE -Wall -Wextra)
 set_target_properties(cfgail_python PROPERTIES OUTPUT_NAME _cfgail
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/cfgail

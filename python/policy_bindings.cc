@@ -1,12 +1,12 @@
 // python: load_policy(run_dir), a trained run's checkpointed deterministic policy (what `cfgail
-// eval` runs), loaded on its own (train::SavedPolicy: no replay buffers or demos), with act(obs)
+// eval` runs), loaded on its own (eval::SavedPolicy: no replay buffers or demos), with act(obs)
 // -> action [4] (the GIL released during inference and the policy's lock held: its action cache
 // is not safe to share between threads), state_dict() of numpy arrays and the run's config. The
 // run's lock is held, shared, while the policy lives.
 #include <pybind11/stl.h>
 
 #include "cfgail/env/goal_env.h"
-#include "cfgail/train/saved_policy.h"
+#include "cfgail/eval/saved_policy.h"
 #include "python/arrays.h"
 #include "python/bindings.h"
 
@@ -14,14 +14,14 @@ namespace cfgail::python {
 namespace {
 
 struct PyPolicy {
-  std::unique_ptr<train::SavedPolicy> run;
+  std::unique_ptr<eval::SavedPolicy> run;
   ObjectLock lock = std::make_shared<std::mutex>();
 };
 
 PyPolicy Load(const std::string& run_dir) {
   PyPolicy p;
   py::gil_scoped_release free;
-  p.run = train::SavedPolicy::Load(run_dir);
+  p.run = eval::SavedPolicy::Load(run_dir);
   return p;
 }
 

@@ -1,5 +1,5 @@
 include(GoogleTest)
-foreach(module core env viz expert data nn rl gail scm train apps bench python layout)
+foreach(module core env viz expert data nn rl gail scm train run eval apps bench python layout)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

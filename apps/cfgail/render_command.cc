@@ -9,8 +9,8 @@
 
 #include "cfgail/core/error.h"
 #include "cfgail/env/fetch_env.h"
+#include "cfgail/eval/saved_policy.h"
 #include "cfgail/train/rollout.h"
-#include "cfgail/train/saved_policy.h"
 #include "cfgail/viz/episode_video.h"
 #include "commands.h"
 
@@ -101,7 +101,7 @@ void AddRenderCommand(CLI::App& app) {
     viz::CheckVideoOptions(*options);
     RequireOutsideCheckpoint(*dir, {options->video, options->frames});
     // the policy's test episodes and D along them (policy and D alone, no replay buffers)
-    std::unique_ptr<train::SavedPolicy> run = train::SavedPolicy::Load(*dir);
+    std::unique_ptr<eval::SavedPolicy> run = eval::SavedPolicy::Load(*dir);
     const train::TrainConfig& config = run->Config();
     const std::vector<data::Episode> tests = run->TestEpisodes(*episodes, *seed);
     std::vector<std::vector<float>> d;

@@ -6,11 +6,11 @@
 
 #include "cfgail/core/error.h"
 #include "cfgail/core/json.h"
+#include "cfgail/eval/run_analysis.h"
+#include "cfgail/run/mpi_world.h"
+#include "cfgail/run/trainer.h"
 #include "cfgail/train/config.h"
-#include "cfgail/train/mpi_world.h"
 #include "cfgail/train/presets.h"
-#include "cfgail/train/run_analysis.h"
-#include "cfgail/train/trainer.h"
 #include "commands.h"
 
 namespace cfgail::app {
@@ -67,8 +67,8 @@ void PrintKeys(const train::TrainConfig& config) {
 }
 
 // the Trainer of `--resume`: the run as its config.json says, only its epoch budget may change
-std::unique_ptr<train::Trainer> ResumeRun(const TrainArgs& args, const CLI::App& cmd,
-                                          const std::string& command_line, Collective* world) {
+std::unique_ptr<run::Trainer> ResumeRun(const TrainArgs& args, const CLI::App& cmd,
+                                        const std::string& command_line, Collective* world) {
   for (const char* flag : {"--env", "--method", "--seed", "--threads", "--run", "--demos",
                            "--num-demos", "--config", "--preset", "--set", "--list-keys"}) {
     if (cmd.count(flag) > 0) {
@@ -81,8 +81,7 @@ std::unique_ptr<train::Trainer> ResumeRun(const TrainArgs& args, const CLI::App&
   if (cmd.count("--epochs") > 0 && args.epochs <= 0) {
     throw Error("--epochs must be a positive integer, got " + std::to_string(args.epochs));
   }
-  auto trainer =
-      train::Trainer::Resume(args.resume, cmd.count("--epochs") ? args.epochs : 0, world);
+  auto trainer = run::Trainer::Resume(args.resume, cmd.count("--epochs") ? args.epochs : 0, world);
   const std::string warning = trainer->RecordResume(command_line);
   if (!warning.empty()) std::fprintf(stderr, "cfgail train: warning: %s\n", warning.c_str());
   if (RankOf(world) == 0) {
@@ -148,16 +147,16 @@ CLI::App* AddTrainOptions(CLI::App& app, TrainArgs& args) {
 }
 
 // the Trainer of a new run, its directory from --run or the config
-std::unique_ptr<train::Trainer> StartRun(const TrainArgs& args, const CLI::App& cmd,
-                                         const std::string& command_line, Collective* world,
-                                         train::MpiWorld* mpi, std::filesystem::path& run_dir) {
+std::unique_ptr<run::Trainer> StartRun(const TrainArgs& args, const CLI::App& cmd,
+                                       const std::string& command_line, Collective* world,
+                                       run::MpiWorld* mpi, std::filesystem::path& run_dir) {
   const train::TrainConfig config = ResolveConfig(args, cmd);
   run_dir = args.run.empty() ? std::filesystem::path("runs") /
                                    (config.env + "-" + train::MethodName(config.method) + "-s" +
                                     std::to_string(config.seed))
                              : std::filesystem::path(args.run);
   if (mpi) mpi->SetResumeHint("cfgail train --resume " + run_dir.string());
-  auto trainer = train::Trainer::Create(config, run_dir, command_line, world);
+  auto trainer = run::Trainer::Create(config, run_dir, command_line, world);
   // the hyperparameters as a table at start
   if (RankOf(world) == 0) {
     std::fprintf(stderr, "run %s\n%s\n", run_dir.c_str(),
@@ -170,9 +169,9 @@ std::unique_ptr<train::Trainer> StartRun(const TrainArgs& args, const CLI::App& 
 void RunTrain(const TrainArgs& args, const CLI::App& cmd, const std::string& command_line) {
   if (args.list_keys && args.resume.empty()) return PrintKeys(ResolveConfig(args, cmd));
   // under mpirun: one run over all ranks, rank 0 writing the run directory and the output
-  const std::unique_ptr<train::MpiWorld> mpi = train::MpiWorld::JoinIfLaunched(args.mpi_timeout_s);
+  const std::unique_ptr<run::MpiWorld> mpi = run::MpiWorld::JoinIfLaunched(args.mpi_timeout_s);
   Collective* world = mpi ? mpi->ForTraining() : nullptr;
-  std::unique_ptr<train::Trainer> trainer;
+  std::unique_ptr<run::Trainer> trainer;
   std::filesystem::path run_dir;
   if (!args.resume.empty()) {
     run_dir = args.resume;
@@ -217,7 +216,7 @@ void AddEvalCommand(CLI::App& app) {
                 "every step of every episode, and DIR/eval_goal_probe.csv: D along each demo "
                 "with its own goal and with each episode's goal instead (goalgail, cf-goalgail)");
   cmd->callback([=] {
-    const Json result = train::EvaluateRun(*dir, *episodes, *seed, *rewards);
+    const Json result = eval::EvaluateRun(*dir, *episodes, *seed, *rewards);
     if (*json) {
       std::cout << result.dump() << std::endl;
     } else {
@@ -246,7 +245,7 @@ void AddRefitCommand(CLI::App& app) {
       "and normalisers as trained), with D's config changed by --set, and write its goal probe");
   auto dir = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
-  auto options = std::make_shared<train::RefitOptions>();
+  auto options = std::make_shared<eval::RefitOptions>();
   cmd->add_option("dir", *dir, "Run directory (goalgail or cf-goalgail), left unchanged")
       ->required();
   cmd->add_option("--out", *out, "Folder for refit.json and eval_goal_probe.csv")->required();
@@ -267,7 +266,7 @@ void AddRefitCommand(CLI::App& app) {
       ->check(SeedRange())
       ->capture_default_str();
   cmd->callback([=] {
-    const Json r = train::RefitRun(*dir, *out, *options);
+    const Json r = eval::RefitRun(*dir, *out, *options);
     std::printf(
         "%s (%s on %s, epoch %d): D refitted for %d cycles, relabel_p %g, "
         "mismatch_p %g\n"

@@ -5,11 +5,12 @@
 #include <filesystem>
 
 #include "cfgail/nn/blas.h"
+#include "cfgail/run/trainer.h"
 #include "cfgail/train/presets.h"
-#include "cfgail/train/trainer.h"
 
 namespace cfgail::train {
 namespace {
+using run::Trainer;
 namespace fs = std::filesystem;
 
 // `preset` (non-empty) is applied to the config first, as `cfgail train --preset` does

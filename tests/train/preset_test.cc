@@ -7,13 +7,14 @@
 #include <sstream>
 
 #include "cfgail/core/error.h"
+#include "cfgail/run/trainer.h"
 #include "cfgail/train/presets.h"
-#include "cfgail/train/trainer.h"
 #include "tests/test_fixtures.h"
 #include "tiny_run.h"
 
 namespace cfgail::train {
 namespace {
+using run::Trainer;
 namespace fs = std::filesystem;
 
 // `config` with preset `name` applied (as cfgail train --preset does), then `overrides`

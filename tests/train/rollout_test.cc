@@ -5,7 +5,6 @@
 #include "cfgail/core/rng.h"
 #include "cfgail/env/goal_env.h"
 #include "cfgail/expert/policy.h"
-#include "cfgail/train/run_files.h"
 
 namespace cfgail::train {
 namespace {
@@ -29,23 +28,6 @@ TEST(RolloutTest, RecordingIsReproducible) {
       EXPECT_EQ(a[i].truncations.back(), 1);
     }
   }
-}
-
-// the goal probe's episode copy: every desired goal replaced, everything else as recorded
-TEST(RolloutTest, WithDesiredGoalMovesOnlyTheGoal) {
-  auto env = env::MakeEnv("FetchPush");
-  auto expert = expert::MakeExpert(*env);
-  const data::Episode e = RunEpisodes(*env, *expert, 1, 5)[0];
-  const double goal[3] = {1.1, 0.7, 0.42};
-  const data::Episode moved = WithDesiredGoal(e, goal);
-  ASSERT_EQ(moved.desired_goals.size(), e.desired_goals.size());
-  for (size_t i = 0; i < moved.desired_goals.size(); ++i) {
-    EXPECT_EQ(moved.desired_goals[i], goal[i % 3]) << i;
-  }
-  EXPECT_EQ(moved.observations, e.observations);
-  EXPECT_EQ(moved.achieved_goals, e.achieved_goals);
-  EXPECT_EQ(moved.actions, e.actions);
-  EXPECT_EQ(moved.success, e.success);
 }
 
 TEST(RolloutTest, ExplorationKeepsActionsInRange) {

@@ -1,7 +1,7 @@
 // Collective: the operations data-parallel training needs across the ranks (processes) of one run:
 // sums, broadcasts from rank 0 and a gather to rank 0. Every call is collective: every rank makes
 // it, in the same order, with the same sizes. The modules take a Collective* (null: one process,
-// and they compute exactly what they compute alone); train/mpi_world.h implements it over MPI.
+// and they compute exactly what they compute alone); run/mpi_world.h implements it over MPI.
 #pragma once
 
 #include <string>

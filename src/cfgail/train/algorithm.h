@@ -9,7 +9,7 @@
 
 namespace cfgail::train {
 
-// What the caller does at the end of each epoch (train/trainer.cc).
+// What the caller does at the end of each epoch (run/trainer.cc).
 struct EpochEnd {
   // completes the epoch's progress row with the test episodes and probes
   std::function<void(Metrics& row)> evaluate;

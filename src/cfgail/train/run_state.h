@@ -1,7 +1,7 @@
 // train: the state of one training run that Algorithm 1 advances and a checkpoint holds: the
 // resolved config, the task, the demonstrations, the agent, both replay buffers,
-// the run's RNG streams and its counters. Trainer (trainer.h) owns one and keeps it in its run
-// directory.
+// the run's RNG streams and its counters. run::Trainer (run/trainer.h) owns one and keeps it in
+// its run directory; Algorithm 1 (algorithm.h) advances it and run/checkpoint.h saves it.
 #pragma once
 
 #include <cstdint>
@@ -45,9 +45,9 @@ struct RunState {
   explicit RunState(const TrainConfig& config, Collective* world = nullptr);
 
   TrainConfig config;
-  Collective* world;
-  int rank;
-  uint64_t rank_seed;  // RankSeed(config.seed, rank)
+  Collective* const world;
+  const int rank;
+  const uint64_t rank_seed;  // RankSeed(config.seed, rank)
   std::unique_ptr<env::GoalEnv> env;
   std::vector<data::Episode> demos;
   std::unique_ptr<Agent> agent;

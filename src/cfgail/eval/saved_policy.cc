@@ -1,29 +1,34 @@
-#include "cfgail/train/saved_policy.h"
+#include "cfgail/eval/saved_policy.h"
 
 #include "cfgail/core/error.h"
 #include "cfgail/core/json.h"
 #include "cfgail/nn/blas.h"
-#include "cfgail/train/checkpoint.h"
+#include "cfgail/run/checkpoint.h"
+#include "cfgail/run/run_directory.h"
+#include "cfgail/run/run_files.h"
 #include "cfgail/train/rollout.h"
-#include "cfgail/train/run_files.h"
 
-namespace cfgail::train {
+namespace cfgail::eval {
+using train::Agent;
+using train::AgentDims;
+using train::EnvReward;
+using train::ReadDemoEpisodes;
+using train::RunEpisodes;
+using train::TrainConfig;
 
 std::unique_ptr<SavedPolicy> SavedPolicy::Load(const std::filesystem::path& run_dir,
                                                LockMode mode) {
-  if (!std::filesystem::exists(run_dir / "config.json")) {
-    throw Error(run_dir.string() + ": not a cfgail run (no config.json)");
-  }
+  run::CheckIsRun(run_dir);
   std::unique_ptr<SavedPolicy> p(new SavedPolicy());
   p->run_dir_ = run_dir;
-  p->lock_ = std::make_unique<RunLock>(run_dir, mode);
+  p->lock_ = run::LockRun(run_dir, mode);
   p->config_ = TrainConfig::FromJson(ReadJsonFile(run_dir / "config.json"));
   p->config_.Validate();
   nn::SetNumThreads(p->config_.threads);  // as the run's own processes act
   p->env_ = env::MakeEnv(p->config_.env);
   const AgentDims dims{p->env_->ObsDim(), p->env_->GoalDim(), p->env_->ActionDim()};
   p->agent_ = std::make_unique<Agent>(p->config_, dims, EnvReward(*p->env_));
-  p->epoch_ = LoadAgent(*p->agent_, run_dir, ReadRunId(run_dir / "run.json"));
+  p->epoch_ = run::LoadAgent(*p->agent_, run_dir, run::ReadRunId(run_dir / "run.json"));
   return p;
 }
 
@@ -36,4 +41,4 @@ std::vector<data::Episode> SavedPolicy::Demos() const {
   return ReadDemoEpisodes(run_dir_ / "demos", *env_);
 }
 
-}  // namespace cfgail::train
+}  // namespace cfgail::eval

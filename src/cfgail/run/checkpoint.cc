@@ -1,4 +1,4 @@
-#include "cfgail/train/checkpoint.h"
+#include "cfgail/run/checkpoint.h"
 
 #include <torch/torch.h>
 
@@ -12,7 +12,10 @@
 #include "cfgail/core/json.h"
 #include "cfgail/core/sha256.h"
 
-namespace cfgail::train {
+namespace cfgail::run {
+using train::Agent;
+using train::Metrics;
+using train::RunState;
 namespace fs = std::filesystem;
 namespace {
 
@@ -285,4 +288,4 @@ int LoadAgent(Agent& agent, const fs::path& run_dir, const std::string& run_id) 
   return JsonGet<int>(state, "epoch", where);
 }
 
-}  // namespace cfgail::train
+}  // namespace cfgail::run

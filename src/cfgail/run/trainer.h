@@ -18,7 +18,7 @@
 #include "cfgail/train/agent.h"
 #include "cfgail/train/config.h"
 
-namespace cfgail::train {
+namespace cfgail::run {
 
 class Trainer {
  public:
@@ -27,7 +27,7 @@ class Trainer {
   // With a `world` of several ranks (data_parallel.h) every rank calls it and trains its share,
   // and config.ranks becomes their number; rank 0 alone writes the run directory, but the
   // checkpoint, where each rank writes its part (checkpoint.h). `world` must outlive the trainer.
-  static std::unique_ptr<Trainer> Create(const TrainConfig& config,
+  static std::unique_ptr<Trainer> Create(const train::TrainConfig& config,
                                          const std::filesystem::path& run_dir,
                                          const std::string& command = "",
                                          Collective* world = nullptr);
@@ -55,7 +55,7 @@ class Trainer {
   void Train(int stop_after = 0, bool quiet = false);
 
   int EpochsDone() const;
-  const TrainConfig& Config() const;
+  const train::TrainConfig& Config() const;
   // the last epoch's test success rate (0 before the first epoch)
   double LastTestSuccess() const;
   // The current deterministic policy (what test episodes and `cfgail eval` run).
@@ -72,7 +72,8 @@ class Trainer {
   // updates (eq. 7 / eq. 8) on the checkpoint's policy and expert buffers, with the policy, the
   // SCM and the normalisers frozen; torch, the buffers' sampling and the counterfactuals seeded
   // from `seed`. Returns the last cycle's mean metrics; writes nothing. Throws Error for her.
-  Metrics RefitDiscriminator(const gail::DiscriminatorConfig& config, int cycles, uint64_t seed);
+  train::Metrics RefitDiscriminator(const gail::DiscriminatorConfig& config, int cycles,
+                                    uint64_t seed);
 
  private:
   struct Impl;
@@ -86,4 +87,4 @@ class Trainer {
 // The progress.csv columns, in order.
 const std::vector<std::string>& ProgressColumns();
 
-}  // namespace cfgail::train
+}  // namespace cfgail::run

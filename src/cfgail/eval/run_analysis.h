@@ -1,4 +1,4 @@
-// Analyses of a finished run's checkpoint that leave its training state alone: the evaluation
+// eval: analyses of a finished run's checkpoint that leave its training state alone: the evaluation
 // (success over fresh test episodes, D along them, the goal probe of D) and a refit of D alone
 // on the run's frozen buffers with a changed D config.
 #pragma once
@@ -10,7 +10,7 @@
 
 #include "cfgail/core/json.h"
 
-namespace cfgail::train {
+namespace cfgail::eval {
 
 // Loads the checkpoint of `run_dir`, runs `episodes` deterministic test episodes (seeds from
 // `seed`) and writes <run_dir>/eval.json. Returns {"success_rate", "episodes", "epoch", ...}.
@@ -40,4 +40,4 @@ struct RefitOptions {
 Json RefitRun(const std::filesystem::path& run_dir, const std::filesystem::path& out_dir,
               const RefitOptions& options);
 
-}  // namespace cfgail::train
+}  // namespace cfgail::eval

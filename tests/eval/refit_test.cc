@@ -12,12 +12,16 @@
 #include "cfgail/core/error.h"
 #include "cfgail/core/files.h"
 #include "cfgail/core/json.h"
-#include "cfgail/train/run_analysis.h"
-#include "cfgail/train/trainer.h"
-#include "tiny_run.h"
+#include "cfgail/eval/run_analysis.h"
+#include "cfgail/run/trainer.h"
+#include "tests/train/tiny_run.h"
 
 namespace cfgail::train {
 namespace {
+using eval::EvaluateRun;
+using eval::RefitOptions;
+using eval::RefitRun;
+using run::Trainer;
 namespace fs = std::filesystem;
 
 // the checkpoint's files and every file at the run's top level, path -> bytes

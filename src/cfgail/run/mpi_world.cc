@@ -1,4 +1,4 @@
-#include "cfgail/train/mpi_world.h"
+#include "cfgail/run/mpi_world.h"
 
 // MPI's C API only (OpenMPI's and MPICH's deprecated C++ bindings need their own library)
 #define OMPI_SKIP_MPICXX 1
@@ -18,7 +18,7 @@
 
 #include "cfgail/core/error.h"
 
-namespace cfgail::train {
+namespace cfgail::run {
 namespace {
 
 // whether an MPI launcher started this process: OpenMPI's mpirun, or a PMI/PMIx launcher
@@ -203,4 +203,4 @@ std::vector<std::string> MpiWorld::Gather(const std::string& text) {
   return texts;
 }
 
-}  // namespace cfgail::train
+}  // namespace cfgail::run

@@ -1,4 +1,4 @@
-// train: a run's checkpointed policy and D on their own: config.json and the checkpoint's
+// eval: a run's checkpointed policy and D on their own: config.json and the checkpoint's
 // normalisers and networks (each checked against its hash), read under the run's lock; not its
 // replay buffers, counters or RNG states, so that acting needs a fraction of Trainer::Open's time
 // and memory. `cfgail eval`, `cfgail render` and the Python module's load_policy use one.
@@ -16,7 +16,7 @@
 #include "cfgail/train/agent.h"
 #include "cfgail/train/config.h"
 
-namespace cfgail::train {
+namespace cfgail::eval {
 
 class SavedPolicy {
  public:
@@ -29,11 +29,11 @@ class SavedPolicy {
 
   // obs -> action [4]: pi(s, g) or pi(e_m(s, g, mu_u*)) (eq. 9-10), no exploration.
   expert::Policy& Policy() { return agent_->Policy(); }
-  const TrainConfig& Config() const { return config_; }
+  const train::TrainConfig& Config() const { return config_; }
   const env::GoalEnv& Env() const { return *env_; }  // the run's task
   int Epoch() const { return epoch_; }               // the epochs the checkpoint has trained
   // What the policy computes with, by name (Agent::PolicyState).
-  std::vector<NamedArray> State() const { return agent_->PolicyState(); }
+  std::vector<train::NamedArray> State() const { return agent_->PolicyState(); }
   // `count` deterministic episodes on the run's task, seeds SplitSeed(seed, i) (as Trainer's).
   std::vector<data::Episode> TestEpisodes(int count, uint64_t seed);
   // D along `episode` with its own goal: [T] (empty for her).
@@ -48,10 +48,10 @@ class SavedPolicy {
 
   std::filesystem::path run_dir_;
   std::unique_ptr<RunLock> lock_;
-  TrainConfig config_;
+  train::TrainConfig config_;
   int epoch_ = 0;
   std::unique_ptr<env::GoalEnv> env_;  // the task, whose ComputeReward the agent holds
-  std::unique_ptr<Agent> agent_;
+  std::unique_ptr<train::Agent> agent_;
 };
 
-}  // namespace cfgail::train
+}  // namespace cfgail::eval

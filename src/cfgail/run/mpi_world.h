@@ -1,4 +1,4 @@
-// train: the Collective (core/collective.h) over MPI, for `mpirun -np N cfgail train`: one MPI
+// run: the Collective (core/collective.h) over MPI, for `mpirun -np N cfgail train`: one MPI
 // session per process, joined only when mpirun (or another MPI launcher) started the process, so
 // that a plain `cfgail train` never initialises MPI.
 #pragma once
@@ -8,7 +8,7 @@
 
 #include "cfgail/core/collective.h"
 
-namespace cfgail::train {
+namespace cfgail::run {
 
 class MpiWorld : public Collective {
  public:
@@ -42,4 +42,4 @@ class MpiWorld : public Collective {
   std::unique_ptr<Watchdog> watchdog_;  // null without a timeout
 };
 
-}  // namespace cfgail::train
+}  // namespace cfgail::run

@@ -11,12 +11,13 @@
 
 #include "cfgail/core/error.h"
 #include "cfgail/core/files.h"
-#include "cfgail/train/trainer.h"
+#include "cfgail/run/trainer.h"
 #include "tests/data/dataset_fixtures.h"
-#include "tiny_run.h"
+#include "tests/train/tiny_run.h"
 
 namespace cfgail::train {
 namespace {
+using run::Trainer;
 namespace fs = std::filesystem;
 
 fs::path FreshDir(const std::string& name) { return train::FreshDir("run_start_test", name); }

@@ -12,14 +12,21 @@
 #include "cfgail/core/gzip.h"
 #include "cfgail/core/json.h"
 #include "cfgail/env/goal_env.h"
-#include "cfgail/train/build_commit.h"
-#include "cfgail/train/run_analysis.h"
-#include "cfgail/train/run_files.h"
-#include "cfgail/train/trainer.h"
-#include "tiny_run.h"
+#include "cfgail/eval/eval_files.h"
+#include "cfgail/eval/run_analysis.h"
+#include "cfgail/run/build_commit.h"
+#include "cfgail/run/run_files.h"
+#include "cfgail/run/trainer.h"
+#include "tests/train/tiny_run.h"
 
 namespace cfgail::train {
 namespace {
+using eval::EvaluateRun;
+using eval::kProbeEndSteps;
+using run::AppendRewardSamples;
+using run::BuildCommit;
+using run::MeanStd;
+using run::Trainer;
 namespace fs = std::filesystem;
 
 fs::path FreshDir(const std::string& name) { return train::FreshDir("resume_test", name); }

@@ -1,4 +1,4 @@
-#include "cfgail/train/run_analysis.h"
+#include "cfgail/eval/run_analysis.h"
 
 #include <algorithm>
 #include <functional>
@@ -6,13 +6,20 @@
 #include "cfgail/core/error.h"
 #include "cfgail/core/files.h"
 #include "cfgail/env/goal_env.h"
+#include "cfgail/eval/eval_files.h"
+#include "cfgail/eval/saved_policy.h"
+#include "cfgail/run/run_files.h"
+#include "cfgail/run/trainer.h"
 #include "cfgail/train/rollout.h"
-#include "cfgail/train/run_files.h"
-#include "cfgail/train/saved_policy.h"
-#include "cfgail/train/trainer.h"
 
-namespace cfgail::train {
+namespace cfgail::eval {
 namespace fs = std::filesystem;
+using run::MeanStd;
+using run::Trainer;
+using train::ApplyOverride;
+using train::Metrics;
+using train::SuccessRate;
+using train::TrainConfig;
 namespace {
 
 // The goal-sensitivity probe: mean D along each demo (all steps, and the last kProbeEndSteps)
@@ -118,4 +125,4 @@ Json RefitRun(const fs::path& run_dir, const fs::path& out_dir, const RefitOptio
   return result;
 }
 
-}  // namespace cfgail::train
+}  // namespace cfgail::eval

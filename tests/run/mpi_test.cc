@@ -13,13 +13,14 @@
 #include "cfgail/expert/policy.h"
 #include "cfgail/nn/data_parallel.h"
 #include "cfgail/nn/normaliser.h"
+#include "cfgail/run/mpi_world.h"
 #include "cfgail/train/methods.h"
-#include "cfgail/train/mpi_world.h"
 #include "cfgail/train/rollout.h"
 #include "tests/train/tiny_run.h"
 
 namespace cfgail::train {
 namespace {
+using run::MpiWorld;
 
 Collective* g_world = nullptr;  // set by main: the 2 ranks
 
