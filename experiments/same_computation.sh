@@ -3,7 +3,8 @@
 # binary, their progress.csv compared without the wall-time columns: FetchPush her, goalgail and
 # cf-goalgail at full batch sizes (2 epochs of 3 cycles, seed 7, 200 SCM pretraining
 # iterations), and FetchPickAndPlace goalgail and cf-goalgail at small sizes (2 epochs of 3
-# cycles, seed 3). Used before a sweep switches binaries mid-figure, and by every change that
+# cycles, seed 3), both also on --preset goalgail-authors (cf-goalgail from each counterfactual
+# source). Used before a sweep switches binaries mid-figure, and by every change that
 # claims to keep the computation. Run both under the same OPENBLAS_CORETYPE.
 # Usage: experiments/same_computation.sh OLD_CFGAIL NEW_CFGAIL   (exit 1 when they differ)
 set -euo pipefail
@@ -16,6 +17,9 @@ small=(--env FetchPickAndPlace --epochs 2 --seed 3 --set cycles=3 --set updates_
        --set batch_size=32 --set test_episodes=3 --set num_demos=3 --set scm.pretrain_iterations=5
        --set reward_samples=16 --set discriminator.updates_per_cycle=3
        --set discriminator.batch_size=32 --quiet)
+# the same on the authors' GoalGAIL preset, counterfactuals from the policy batch and the demos
+preset=("${small[@]}" --preset goalgail-authors)
+preset_expert=("${preset[@]}" --set scm.cf_source=expert)
 # progress.csv without wall_s and time/updates_per_s
 strip_time() {
   /usr/bin/python3 -c '
@@ -25,7 +29,8 @@ keep = [i for i, c in enumerate(rows[0]) if c not in ("wall_s", "time/updates_pe
 for row in rows: print(",".join(row[i] for i in keep))' "$1"
 }
 status=0
-for run in push:her push:goalgail push:cf-goalgail small:goalgail small:cf-goalgail; do
+for run in push:her push:goalgail push:cf-goalgail small:goalgail small:cf-goalgail \
+           preset:goalgail preset:cf-goalgail preset_expert:cf-goalgail; do
   size=${run%%:*} method=${run#*:}
   args="$size[@]"
   for side in old new; do
