@@ -21,3 +21,7 @@ add_test(NAME MpiTrainTest.TwoRanksLearnResumeAndSurviveAKill
 set_tests_properties(MpiTrainTest.TwoRanksLearnResumeAndSurviveAKill PROPERTIES LABELS learning
                      TIMEOUT 900
                      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+add_test(NAME SuccessTableTest.SeedsSideBySideAtSharedSteps
+         COMMAND ${CFGAIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/success_table_test.py ${CFGAIL_PYTHON}
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(SuccessTableTest.SeedsSideBySideAtSharedSteps PROPERTIES LABELS unit TIMEOUT 60)
