@@ -4,6 +4,7 @@ their demos where both recorded them the same way: demos_source), the confidence
 mean difference, the smallest difference the seeds detect with the power stats.POWER, and a
 verdict."""
 import json
+import math
 import os
 
 import numpy as np
@@ -62,6 +63,8 @@ def verdict(test, sign):
     (no difference expected) whether one showed."""
     if test is None:
         return "too few runs"
+    if math.isnan(test.p):
+        return "untestable: the differences do not vary"
     if sign == 0:
         if test.low > 0 or test.high < 0:
             return "differs"
@@ -103,6 +106,13 @@ class ClaimRow(str):
         return row
 
 
+def p_text(test):
+    """A test's p for a table cell: '-' without a test, 'n/a' where it has no variance."""
+    if test is None:
+        return "-"
+    return "n/a" if math.isnan(test.p) else f"{test.p:.3f}"
+
+
 def row_text(claim, measure, first, second, tests, sign):
     """A table row (ClaimRow): first and second are (name, values); tests is (the test the
     verdict reads, what it is, the paired test or None, Welch's or None)."""
@@ -112,8 +122,7 @@ def row_text(claim, measure, first, second, tests, sign):
     sides = [f"{name}: {mean_std_text(values, 3)} ({len(values)})"
              for name, values in (first, second)]
     return ClaimRow(f"| {claim} | {measure} | {sides[0]} | {sides[1]} | {interval} | "
-                    f"{'-' if paired_test is None else '%.3f' % paired_test.p} | "
-                    f"{'-' if welch_test is None else '%.3f' % welch_test.p} | "
+                    f"{p_text(paired_test)} | {p_text(welch_test)} | "
                     f"{'-' if test is None else '%.3f' % test.detectable} | "
                     f"{verdict(test, sign)} |", claim, measure, test)
 
@@ -279,8 +288,10 @@ def multiplicity_lines(lines):
     tables in `lines` hold, and which of them survive Holm's correction at ALPHA (the smallest p
     against ALPHA / m, the next against ALPHA / (m - 1), ..., stopping at the first that fails);
     empty when they hold none."""
-    tests = [r for r in lines if isinstance(r, ClaimRow) and r.test is not None
-             and "success" in r.measure]
+    rows = [r for r in lines if isinstance(r, ClaimRow) and r.test is not None
+            and "success" in r.measure]
+    tests = [r for r in rows if not math.isnan(r.test.p)]
+    untestable = len(rows) - len(tests)
     if not tests:
         return []
     ranked = sorted(tests, key=lambda r: r.test.p)
@@ -294,4 +305,6 @@ def multiplicity_lines(lines):
             f"The claims tables above hold {len(tests)} tests of success (final success and "
             f"learning speed, each by the test its verdict reads). At level {ALPHA:g} with Holm's "
             f"correction over all {len(tests)}, these survive: {named}. The smallest p is "
-            f"{ranked[0].test.p:.3g} ({ranked[0].claim}).", ""]
+            f"{ranked[0].test.p:.3g} ({ranked[0].claim})." +
+            (f" {untestable} more rows have differences that do not vary, so no test, and are "
+             "not counted." if untestable else ""), ""]

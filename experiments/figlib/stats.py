@@ -93,12 +93,13 @@ TTest = collections.namedtuple("TTest", "diff se df p low high detectable")
 
 
 def t_test(diff, se, df):
-    """The TTest of a difference with standard error se and df degrees of freedom; with se 0, p
-    is 0 (1 for no difference) and the interval one point. The smallest detectable difference is
+    """The TTest of a difference with standard error se and df degrees of freedom. With se 0 (to
+    rounding: every pair differs by the same amount, or neither side varies) there is no test:
+    p is NaN and the interval one point. The smallest detectable difference is
     (t_{1-ALPHA/2} + t_{POWER}) se, the normal approximation of the noncentral t."""
     half, reach = t_quantile(1.0 - ALPHA / 2.0, df), t_quantile(POWER, df)
-    if se == 0:
-        p = 1.0 if diff == 0 else 0.0
+    if se <= 1e-12 * max(1.0, abs(diff)):
+        p = math.nan
     else:
         t = diff / se
         p = incomplete_beta(df / (df + t * t), df / 2.0, 0.5)

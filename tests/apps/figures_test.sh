@@ -33,6 +33,10 @@ near(test.high, 0.2 + t975 * se)
 near(test.detectable, (t975 + t80) * se)
 near(mean_std([0.4, 0.6])[1], math.sqrt(0.02))
 assert math.isnan(mean_std([0.4])[1])
+# differences that do not vary (to rounding: 0.7 - 0.4 and 0.8 - 0.5) give no test: p NaN, the
+# interval one point
+flat = paired([0.7, 0.8], [0.4, 0.5])
+assert math.isnan(flat.p) and abs(flat.low - 0.3) < 1e-12 and abs(flat.high - 0.3) < 1e-12, flat
 # a curve's verdict from its runs' rises: across 0 flat, above rising, below falling
 from figlib.convergence import flat_verdict
 assert flat_verdict(paired([0.1, -0.1, 0.05], [0, 0, 0])) == "flat: no rise shown"
@@ -201,18 +205,20 @@ grep -q "| goalgail on goalgail-authors ahead of goalgail on cfgail's base | eva
 # interval is +- 12.706 x 0.05 = 0.635
 grep -q "^### FetchPush: bf16 against float32" "$summary"
 grep -q "| 10 demos: bf16 learns as float32 does: final success | evaluated success (100 episodes) | goalgail bf16: 0.450 +- 0.000 (2) | goalgail float32: 0.450 +- 0.071 (2) | +0.000 \[-0.635, +0.635\] (paired, 2 seeds) | 1.000 | .* | no difference shown" "$summary"
-# the multiplicity line: every success test of the claims tables counted, Holm's survivors named
-# (the 10-demo final success, paired p 0, survives; the bf16 table is not a claims table)
-grep -q "^The claims tables above hold 11 tests of success" "$summary" &&
-  grep -q "these survive: .*; Fig. 4: cf-goalgail reaches a higher final success (p [0-9.e-]*);" "$summary" ||
+# the multiplicity line: every success test of the claims tables counted, Holm's survivors named,
+# the rows whose differences do not vary (no test) counted apart; the bf16 table is not a
+# claims table
+grep -q "^The claims tables above hold 5 tests of success" "$summary" &&
+  grep -q "these survive: none\. .* 6 more rows have differences that do not vary, so no test" "$summary" ||
   { echo "figures: the multiplicity line" >&2; grep -A3 "## Multiplicity" "$summary" >&2; exit 1; }
 # (not their wall times: the runs' machines and loads differ)
 if grep -q "bf16 trains faster" "$summary"; then echo "figures: a wall-time row for bf16" >&2; exit 1; fi
 # the claims, paired by seed: cf-goalgail's evaluations 0.7 and 0.8 against goalgail's 0.4 and
-# 0.5 differ by 0.3 in both seeds (a pairing across seeds would not), so p 0 and the interval
-# one point; D on expert samples at the last epoch 0.6 against 0.85
-grep -q "| Fig. 4: cf-goalgail reaches a higher final success | evaluated success (100 episodes) | cf-goalgail: 0.750 +- 0.071 (2) | goalgail: 0.450 +- 0.071 (2) | +0.300 \[+0.300, +0.300\] (paired, 2 seeds) | 0.000 | 0.051 | 0.000 | holds |" "$summary"
-grep -q "| Fig. 5: .* | mean D on expert samples, epoch 2 | cf-goalgail: 0.600 +- 0.000 (2) | goalgail: 0.850 +- 0.000 (2) | -0.250 \[-0.250, -0.250\] (paired, 2 seeds) | 0.000 | 0.000 | 0.000 | holds |" "$summary"
+# 0.5 differ by 0.3 in both seeds (a pairing across seeds would not), so the interval is one
+# point and there is no paired test (Welch's has one); D on expert samples at the last epoch
+# 0.6 against 0.85 on every run: no test either way
+grep -q "| Fig. 4: cf-goalgail reaches a higher final success | evaluated success (100 episodes) | cf-goalgail: 0.750 +- 0.071 (2) | goalgail: 0.450 +- 0.071 (2) | +0.300 \[+0.300, +0.300\] (paired, 2 seeds) | n/a | 0.051 | 0.000 | untestable: the differences do not vary |" "$summary"
+grep -q "| Fig. 5: .* | mean D on expert samples, epoch 2 | cf-goalgail: 0.600 +- 0.000 (2) | goalgail: 0.850 +- 0.000 (2) | -0.250 \[-0.250, -0.250\] (paired, 2 seeds) | n/a | n/a | 0.000 | untestable: the differences do not vary |" "$summary"
 # the expert as counterfactual source (0.9 and 0.8) against goalgail: differences 0.5 and 0.3,
 # mean 0.4, se 0.1, t = 4 on 1 df: p = 1 - 2 atan(4) / pi = 0.156; interval 0.4 +- 12.706 x 0.1;
 # detectable (12.706 + t(0.8, 1) = tan(0.3 pi) = 1.376) x 0.1 = 1.408; against cf_source=policy
@@ -220,7 +226,7 @@ grep -q "| Fig. 5: .* | mean D on expert samples, epoch 2 | cf-goalgail: 0.600 +
 grep -q "| cf_source=expert ahead of goalgail in final success | evaluated success (100 episodes) | cf-goalgail cf_source=expert: 0.850 +- 0.071 (2) | goalgail: 0.450 +- 0.071 (2) | +0.400 \[-0.871, +1.671\] (paired, 2 seeds, 2 on other demos) | 0.156 | .* | 1.408 | not shown (80% power only for a difference of 1.408 or more) |" "$summary"
 grep -q "| cf_source=expert ahead of cf-goalgail cf_source=policy in final success | .* | +0.100 \[-1.171, +1.371\] (paired, 2 seeds, 2 on other demos) | 0.500 |" "$summary"
 # Fig. 5's claim with the expert source: its D on expert samples (0.5, 0.7) against goalgail's
-grep -q "| Fig. 5 with cf_source=expert: .* | mean D on expert samples, epoch 2 | cf-goalgail cf_source=expert: 0.600 +- 0.000 (2) | goalgail: 0.850 +- 0.000 (2) | -0.250 \[-0.250, -0.250\] (paired, 2 seeds, 2 on other demos) | .* | holds |" "$summary"
+grep -q "| Fig. 5 with cf_source=expert: .* | mean D on expert samples, epoch 2 | cf-goalgail cf_source=expert: 0.600 +- 0.000 (2) | goalgail: 0.850 +- 0.000 (2) | -0.250 \[-0.250, -0.250\] (paired, 2 seeds, 2 on other demos) | .* | untestable: the differences do not vary |" "$summary"
 # the expert source at 5 demos too, named by its count (one seed: no test)
 grep -q "| cf_source=expert ahead of goalgail at 5 demos in final success | evaluated success (100 episodes) | cf-goalgail cf_source=expert: 0.700 (1) | goalgail: 0.300 (1) | - | - | - | - | too few runs |" "$summary"
 # Fig. 7's decline: one seed at 5 demos, so no test; the longer runs' claim
