@@ -14,6 +14,7 @@
 #include "cfgail/core/json.h"
 #include "cfgail/eval/run_analysis.h"
 #include "cfgail/run/trainer.h"
+#include "tests/eval/goal_probe_csv.h"
 #include "tests/train/tiny_run.h"
 
 namespace cfgail::train {
@@ -81,23 +82,14 @@ TEST_P(RefitTest, RefitsDAloneAndLeavesTheRunAsItWas) {
 
   // the probe: 2 demos x (own goal + 3 episodes' goals), its means those of the file
   EXPECT_EQ(r["goal_probe"], (out / "a" / "eval_goal_probe.csv").string());
-  std::istringstream csv(ReadFile(out / "a" / "eval_goal_probe.csv"));
-  std::string line;
-  std::getline(csv, line);
-  EXPECT_EQ(line, "demo,goal_episode,goal_shift,d_mean,d_end");
-  int rows = 0;
+  const std::vector<eval::GoalProbeRow> rows =
+      eval::ReadGoalProbeCsv(out / "a" / "eval_goal_probe.csv");
   double own = 0.0;
-  while (std::getline(csv, line)) {
-    int demo = 0, goal_episode = 0;
-    double shift = 0, d = 0, d_end = 0;
-    ASSERT_EQ(
-        std::sscanf(line.c_str(), "%d,%d,%lf,%lf,%lf", &demo, &goal_episode, &shift, &d, &d_end),
-        5);
-    EXPECT_EQ(goal_episode, rows % 4 - 1);
-    if (goal_episode < 0) own += d / 2;
-    ++rows;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_EQ(rows[i].goal_episode, static_cast<int>(i) % 4 - 1);
+    if (rows[i].goal_episode < 0) own += rows[i].d_mean / 2;
   }
-  EXPECT_EQ(rows, 2 * 4);
+  EXPECT_EQ(rows.size(), 2u * 4);
   EXPECT_NEAR(r["d_demo_own_goal"].get<double>(), own, 1e-5);
 
   // the refitted D is a new one: the run's own D scores the demos otherwise

@@ -17,6 +17,7 @@
 #include "cfgail/run/build_commit.h"
 #include "cfgail/run/run_files.h"
 #include "cfgail/run/trainer.h"
+#include "tests/eval/goal_probe_csv.h"
 #include "tests/train/tiny_run.h"
 
 namespace cfgail::train {
@@ -116,44 +117,37 @@ TEST_P(ResumeTest, StopAndResumeGivesTheSameRun) {
     const std::vector<data::Episode> tests = trainer->TestEpisodes(3, 11);
     const std::vector<data::Episode>& demos = trainer->Demos();
     ASSERT_EQ(demos.size(), 2u);
-    std::istringstream csv(ReadFile(straight / "eval_goal_probe.csv"));
-    std::string line;
-    std::getline(csv, line);
-    EXPECT_EQ(line, "demo,goal_episode,goal_shift,d_mean,d_end");
-    int rows = 0;
+    const std::vector<eval::GoalProbeRow> rows =
+        eval::ReadGoalProbeCsv(straight / "eval_goal_probe.csv");
     double own_sum = 0, other_sum = 0;
-    while (std::getline(csv, line)) {
-      int demo = 0, goal_episode = 0;
-      double shift = 0, d = 0, d_end = 0;
-      ASSERT_EQ(
-          std::sscanf(line.c_str(), "%d,%d,%lf,%lf,%lf", &demo, &goal_episode, &shift, &d, &d_end),
-          5);
-      ASSERT_EQ(demo, rows / 4);
-      ASSERT_EQ(goal_episode, rows % 4 - 1);
-      for (double p : {d, d_end}) {
+    for (size_t i = 0; i < rows.size(); ++i) {
+      const eval::GoalProbeRow& r = rows[i];
+      const std::string row = "row " + std::to_string(i);
+      ASSERT_EQ(r.demo, static_cast<int>(i) / 4);
+      ASSERT_EQ(r.goal_episode, static_cast<int>(i) % 4 - 1);
+      for (double p : {r.d_mean, r.d_end}) {
         EXPECT_GT(p, 0.0);
         EXPECT_LT(p, 1.0);
       }
-      if (goal_episode < 0) {
-        EXPECT_EQ(shift, 0.0);
-        const std::vector<float> along = trainer->EpisodeRewards(demos[demo]);
-        EXPECT_NEAR(d, MeanStd(along).first, 1e-5) << line;
+      if (r.goal_episode < 0) {
+        EXPECT_EQ(r.goal_shift, 0.0);
+        const std::vector<float> along = trainer->EpisodeRewards(demos[r.demo]);
+        EXPECT_NEAR(r.d_mean, MeanStd(along).first, 1e-5) << row;
         const std::vector<float> end(along.end() - kProbeEndSteps, along.end());
-        EXPECT_NEAR(d_end, MeanStd(end).first, 1e-5) << line;
-        EXPECT_NE(d_end, d) << line;
-        own_sum += d;
+        EXPECT_NEAR(r.d_end, MeanStd(end).first, 1e-5) << row;
+        EXPECT_NE(r.d_end, r.d_mean) << row;
+        own_sum += r.d_mean;
       } else {
-        const int gd = demos[demo].goal_dim;
-        EXPECT_NEAR(shift,
-                    env::GoalDistance(tests[goal_episode].desired_goals.data(),
-                                      demos[demo].desired_goals.data(), gd),
+        const int gd = demos[r.demo].goal_dim;
+        EXPECT_NEAR(r.goal_shift,
+                    env::GoalDistance(tests[r.goal_episode].desired_goals.data(),
+                                      demos[r.demo].desired_goals.data(), gd),
                     1e-5)
-            << line;
-        other_sum += d;
+            << row;
+        other_sum += r.d_mean;
       }
-      ++rows;
     }
-    EXPECT_EQ(rows, 2 * 4);
+    EXPECT_EQ(rows.size(), 2u * 4);
     EXPECT_NEAR(eval["d_demo_own_goal"].get<double>(), own_sum / 2, 1e-5);
     EXPECT_NEAR(eval["d_demo_other_goals"].get<double>(), other_sum / 6, 1e-5);
   }
