@@ -306,5 +306,5 @@ def multiplicity_lines(lines):
             f"learning speed, each by the test its verdict reads). At level {ALPHA:g} with Holm's "
             f"correction over all {len(tests)}, these survive: {named}. The smallest p is "
             f"{ranked[0].test.p:.3g} ({ranked[0].claim})." +
-            (f" {untestable} more rows have differences that do not vary, so no test, and are "
-             "not counted." if untestable else ""), ""]
+            (f" {untestable} more {'row has' if untestable == 1 else 'rows have'} differences "
+             "that do not vary, so no test, and not counted." if untestable else ""), ""]
