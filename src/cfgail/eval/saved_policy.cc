@@ -9,9 +9,7 @@
 #include "cfgail/train/rollout.h"
 
 namespace cfgail::eval {
-using train::Agent;
-using train::AgentDims;
-using train::EnvReward;
+using train::MakeAgent;
 using train::ReadDemoEpisodes;
 using train::RunEpisodes;
 using train::TrainConfig;
@@ -26,8 +24,7 @@ std::unique_ptr<SavedPolicy> SavedPolicy::Load(const std::filesystem::path& run_
   p->config_.Validate();
   nn::SetNumThreads(p->config_.threads);  // as the run's own processes act
   p->env_ = env::MakeEnv(p->config_.env);
-  const AgentDims dims{p->env_->ObsDim(), p->env_->GoalDim(), p->env_->ActionDim()};
-  p->agent_ = std::make_unique<Agent>(p->config_, dims, EnvReward(*p->env_));
+  p->agent_ = MakeAgent(p->config_, *p->env_);
   p->epoch_ = run::LoadAgent(*p->agent_, run_dir, run::ReadRunId(run_dir / "run.json"));
   return p;
 }

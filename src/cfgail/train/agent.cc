@@ -3,6 +3,7 @@
 #include "cfgail/core/error.h"
 #include "cfgail/nn/data_parallel.h"
 #include "cfgail/train/methods.h"
+#include "cfgail/train/rollout.h"
 
 namespace cfgail::train {
 
@@ -46,6 +47,15 @@ Agent::Agent(const TrainConfig& config, AgentDims dims, rl::RewardFn env_reward,
 }
 
 Agent::~Agent() = default;
+
+AgentDims DimsOf(const env::GoalEnv& env) {
+  return {env.ObsDim(), env.GoalDim(), env.ActionDim()};
+}
+
+std::unique_ptr<Agent> MakeAgent(const TrainConfig& config, const env::GoalEnv& env,
+                                 Collective* world) {
+  return std::make_unique<Agent>(config, DimsOf(env), EnvReward(env), world);
+}
 
 expert::Policy& Agent::Policy() { return *impl_; }
 

@@ -27,6 +27,9 @@ struct AgentDims {
   int obs = 0, goal = 0, action = 0;
 };
 
+// The observation, goal and action sizes of `env`.
+AgentDims DimsOf(const env::GoalEnv& env);
+
 // Named scalar metrics of one step, e.g. {"losses/critic", 0.12}.
 using Metrics = std::map<std::string, double>;
 
@@ -123,5 +126,10 @@ class Agent {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// The agent of `config` for `env`: its sizes, and its reward for relabelled goals (HER's
+// EnvReward; `env` outlives the agent). The one way the trainer and a saved run's loader build it.
+std::unique_ptr<Agent> MakeAgent(const TrainConfig& config, const env::GoalEnv& env,
+                                 Collective* world = nullptr);
 
 }  // namespace cfgail::train

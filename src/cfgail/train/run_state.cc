@@ -24,8 +24,8 @@ RunState::RunState(const TrainConfig& c, Collective* world_in)
   nn::SetNumThreads(config.threads);  // LibTorch's and OpenBLAS's own pool
   torch::manual_seed(SplitSeed(rank_seed, kTorchSeed));
   env = env::MakeEnv(config.env);
-  const AgentDims dims{env->ObsDim(), env->GoalDim(), env->ActionDim()};
-  agent = std::make_unique<Agent>(config, dims, EnvReward(*env), world);
+  agent = MakeAgent(config, *env, world);
+  const AgentDims dims = DimsOf(*env);
   buffer = std::make_unique<rl::ReplayBuffer>(dims.obs, dims.goal, dims.action,
                                               env->MaxEpisodeSteps(), config.buffer_episodes,
                                               SplitSeed(rank_seed, kPolicyBuffer));
