@@ -48,9 +48,7 @@ Agent::Agent(const TrainConfig& config, AgentDims dims, rl::RewardFn env_reward,
 
 Agent::~Agent() = default;
 
-AgentDims DimsOf(const env::GoalEnv& env) {
-  return {env.ObsDim(), env.GoalDim(), env.ActionDim()};
-}
+AgentDims DimsOf(const env::GoalEnv& env) { return {env.ObsDim(), env.GoalDim(), env.ActionDim()}; }
 
 std::unique_ptr<Agent> MakeAgent(const TrainConfig& config, const env::GoalEnv& env,
                                  Collective* world) {
