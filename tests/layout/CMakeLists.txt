@@ -13,3 +13,9 @@ add_test(NAME CodeShapeTest.FormattedAndNoLongFunctions
          COMMAND ${CFGAIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/code_shape_test.py
                  ${PROJECT_SOURCE_DIR} ${CFGAIL_CLANG_FORMAT})
 set_tests_properties(CodeShapeTest.FormattedAndNoLongFunctions PROPERTIES LABELS unit)
+
+# the docs name the modules there are: README.md's Layout and docs/architecture.md's module table
+add_test(NAME ModuleDocsTest.ReadmeAndArchitectureNameEveryModule
+         COMMAND ${CFGAIL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/module_docs_test.py
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(ModuleDocsTest.ReadmeAndArchitectureNameEveryModule PROPERTIES LABELS unit)
