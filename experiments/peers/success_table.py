@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Test success at the same env steps, trainer beside trainer: a Markdown table with one row per
 env-step count that every run of every column reached, each cell the mean over a column's runs
-(seeds) with its sample std and n, and a last row with the first env steps at which that mean
-reaches --bar.
+(seeds) with its sample std and n, and a last row per --bar with the first env steps at which
+that mean reaches it (over every shared count, also those --every leaves out of the table).
 
 A column is NAME=GLOB: the GLOB matches SB3 CSVs of sb3_her.py (env_steps, test_success) or
 cfgail run directories (their progress.csv: env_steps, test/success_rate). Standard library only.
@@ -58,7 +58,11 @@ def first_reaching(runs, steps, bar):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("columns", nargs="+", help="NAME=GLOB, one per trainer")
-    parser.add_argument("--bar", type=float, default=0.9, help="the success of the last row")
+    parser.add_argument("--bar", type=float, action="append",
+                        help="a success whose first env steps the last rows give (repeatable; "
+                             "default 0.9)")
+    parser.add_argument("--every", type=int, default=0,
+                        help="print only the rows at multiples of these env steps (default: all)")
     args = parser.parse_args()
     columns = [column(c) for c in args.columns]
     steps = sorted(set.intersection(*(set(r) for _, runs in columns for r in runs)))
@@ -66,10 +70,12 @@ def main():
         sys.exit("success_table: the runs share no env-step count")
     print("| env steps | " + " | ".join(name for name, _ in columns) + " |")
     print("|---" * (len(columns) + 1) + "|")
-    for s in steps:
+    shown = [s for s in steps if args.every <= 0 or s % args.every == 0]
+    for s in shown:
         print(f"| {s:,} | " + " | ".join(cell([r[s] for r in runs]) for _, runs in columns) + " |")
-    print(f"| first mean >= {args.bar:g} | " +
-          " | ".join(first_reaching(runs, steps, args.bar) for _, runs in columns) + " |")
+    for bar in args.bar or [0.9]:
+        print(f"| first mean >= {bar:g} | " +
+              " | ".join(first_reaching(runs, steps, bar) for _, runs in columns) + " |")
 
 
 if __name__ == "__main__":

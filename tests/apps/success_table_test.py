@@ -1,5 +1,6 @@
 """experiments/peers/success_table.py: SB3 CSVs and cfgail run directories side by side, the
-rows every run reached, mean ± sample std (n) per column, the first steps at the bar.
+rows every run reached (or their multiples of --every), mean ± sample std (n) per column, the
+first steps at each --bar.
 
 usage: success_table_test.py PYTHON SOURCE_DIR
 """
@@ -38,6 +39,18 @@ def main():
         problems = [] if out.returncode == 0 else [f"exit {out.returncode}: {out.stderr}"]
         problems += [f"expected {e!r}, got {g!r}" for e, g in zip(expected, lines + [""] * 5)
                      if e != g]
+        # --every keeps the rows at its multiples; each --bar its own row, over every shared step
+        out = subprocess.run([python, script, f"SB3={tmp}/sb3-s*.csv", f"her={tmp}/her-s*",
+                              "--every", "4000", "--bar", "0.3", "--bar", "0.9"],
+                             capture_output=True, text=True)
+        expected = ["| env steps | SB3 | her |",
+                    "|---|---|---|",
+                    "| 4,000 | 0.90 ± 0.14 (n 2) | 1.00 ± 0.00 (n 2) |",
+                    "| first mean >= 0.3 | 2,000 | 2,000 |",
+                    "| first mean >= 0.9 | 4,000 | 2,000 |"]
+        lines = out.stdout.splitlines()
+        problems += [f"--every, --bar: expected {e!r}, got {g!r}"
+                     for e, g in zip(expected, lines + [""] * 5) if e != g]
         # a glob that matches nothing is one clear line and a non-zero exit
         bad = subprocess.run([python, script, f"SB3={tmp}/none-*.csv"], capture_output=True,
                              text=True)
